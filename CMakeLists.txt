@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.20)
+project(spmhd VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+set(SPMHD_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan+UBSan) or thread (TSan)")
+option(SPMHD_NATIVE "Tune for the build machine (-march=native)" OFF)
+
+# Warnings on and clean. -fno-math-errno lets loops vectorise without
+# -ffast-math, which would drop the NaN checks the engine relies on.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                    -fno-math-errno -fopenmp-simd)
+if(SPMHD_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(SPMHD_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(SPMHD_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+find_package(TBB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+
+# physics/: pure per-particle and per-pair code, no project dependencies.
+add_library(spmhd_physics INTERFACE)
+target_include_directories(spmhd_physics INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(spmhd_physics INTERFACE Eigen3::Eigen)
+
+# engine/: particle store, neighbours, step graph, timestepping, scene.
+add_library(spmhd_engine engine/neighbours.cpp engine/step_graph.cpp engine/timers.cpp
+            engine/simulation.cpp)
+target_include_directories(spmhd_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(spmhd_engine PUBLIC spmhd_physics TBB::tbb)
+
+# io/: HDF5 snapshots, CSV logs, JSON summaries and traces.
+add_library(spmhd_io io/snapshot.cpp io/atomic_file.cpp)
+target_include_directories(spmhd_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(spmhd_io PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json)
+
+# apps/common: the run driver shared by the thin apps (sits above engine and io).
+add_library(spmhd_driver apps/common/driver.cpp apps/common/app_main.cpp)
+target_include_directories(spmhd_driver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(spmhd_driver PUBLIC spmhd_engine spmhd_io)
+target_compile_definitions(spmhd_driver PRIVATE SPMHD_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+
+# One thin app per problem; its setup and diagnostics live in a library the tests use.
+add_library(spmhd_sod apps/sod/sod.cpp)
+target_link_libraries(spmhd_sod PUBLIC spmhd_driver)
+add_executable(sph-sod apps/sod/main.cpp)
+target_link_libraries(sph-sod PRIVATE spmhd_sod)
+
+enable_testing()
+add_subdirectory(tests)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,315 @@
+#include "apps/common/driver.hpp"
+
+#include "io/atomic_file.hpp"
+#include "io/snapshot.hpp"
+
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace apps {
+
+// --- options --------------------------------------------------------------
+
+void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_meaning) {
+    app.set_config("--config", "", "read options from a CLI11 (TOML/INI) config file");
+    app.add_option("--out", opt.out, "output folder (snapshots, energy.csv, summary.json)")
+        ->capture_default_str();
+    app.add_option("--threads", opt.threads, "worker threads (0: all cores)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--t-end", opt.t_end, "end time")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--dt-out", opt.dt_out, "time between snapshots")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--kernel", opt.kernel, "smoothing kernel")
+        ->check(CLI::IsMember({"cubic", "quartic", "quintic", "wendland-c2", "wendland-c4",
+                               "wendland-c6"}))
+        ->capture_default_str();
+    app.add_option("--schedule", opt.schedule,
+                   "graph: per-block task graph; barrier: parallel_for sweeps per stage")
+        ->check(CLI::IsMember({"graph", "barrier"}))
+        ->capture_default_str();
+    app.add_option("--trace", opt.trace, "write the task execution as Chrome trace JSON");
+    app.add_option("--n", opt.n, "resolution: " + n_meaning)
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--hfact", opt.hfact, "h = hfact (m/rho)^(1/d); 0: the kernel's default")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--courant", opt.courant, "Courant factor C_cour")
+        ->check(CLI::Range(1e-6, 1.0))
+        ->capture_default_str();
+    app.add_option("--force-factor", opt.force_factor, "force timestep factor C_force")
+        ->check(CLI::Range(1e-6, 1.0))
+        ->capture_default_str();
+    app.add_option("--alpha", opt.alpha, "artificial viscosity alpha (constant)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_option("--beta", opt.beta, "artificial viscosity beta")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_option("--alpha-u", opt.alpha_u, "artificial conductivity alpha_u (0: off)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_option("--block-size", opt.block_size,
+                   "particles per graph block (0: chosen from N, independent of threads)")
+        ->capture_default_str();
+    app.add_flag("--quiet", opt.quiet, "no progress line");
+    app.add_flag("--no-plot", opt.no_plot, "skip the PNG plots");
+    app.add_flag("--no-snapshots", opt.no_snapshots, "write no HDF5 snapshots");
+}
+
+engine::Schedule schedule_from(const CommonOptions& opt) {
+    return opt.schedule == "barrier" ? engine::Schedule::barrier : engine::Schedule::graph;
+}
+
+engine::NumericsConfig numerics_from(const CommonOptions& opt) {
+    engine::NumericsConfig num;
+    num.kernel = physics::kernel_from_name(opt.kernel);
+    num.hfact = opt.hfact;
+    num.courant = opt.courant;
+    num.force_factor = opt.force_factor;
+    num.beta = opt.beta;
+    num.block_size = opt.block_size;
+    return num;
+}
+
+// --- timing table and trace -----------------------------------------------
+
+template <int Dim>
+nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int threads,
+                            bool print) {
+    const auto& t = sim.timers();
+    const double busy_total = t.total_busy();
+    const double per = 1e6 / (static_cast<double>(sim.particles().size()) *
+                              static_cast<double>(std::max<std::size_t>(sim.steps(), 1)));
+    nlohmann::json stages = nlohmann::json::array();
+    std::ostringstream os;
+    os << "\n" << std::left << std::setw(14) << "stage" << std::right << std::setw(12)
+       << "busy [s]" << std::setw(9) << "share" << std::setw(14) << "us/part/step\n";
+    for (const auto& name : t.order()) {
+        const double b = t.busy(name);
+        const double share = busy_total > 0 ? b / busy_total : 0;
+        // Busy seconds over the thread count: the stage's share of wall time.
+        const double us = b / threads * per;
+        os << std::left << std::setw(14) << name << std::right << std::fixed << std::setprecision(3)
+           << std::setw(12) << b << std::setw(8) << std::setprecision(1) << 100 * share << "%"
+           << std::setw(13) << std::setprecision(3) << us << "\n";
+        stages.push_back({{"stage", name}, {"busy_seconds", b}, {"share", share},
+                          {"us_per_particle_step", us}});
+    }
+    const double idle = std::max(0.0, wall * threads - busy_total);
+    os << std::left << std::setw(14) << "idle+overhead" << std::right << std::setw(12)
+       << std::setprecision(3) << idle << "\n"
+       << "wall " << std::setprecision(3) << wall << " s, " << sim.steps() << " steps, "
+       << sim.particles().size() << " particles, " << threads << " threads: "
+       << std::setprecision(3) << wall * per << " us per particle per step\n";
+    if (print) std::cout << os.str();
+    return {{"stages", stages},
+            {"idle_thread_seconds", idle},
+            {"us_per_particle_step", wall * per}};
+}
+
+void write_trace(const std::string& path, const engine::StageTimers& timers) {
+    nlohmann::json events = nlohmann::json::array();
+    for (const auto& e : timers.events())
+        events.push_back({{"name", e.stage},
+                          {"cat", "stage"},
+                          {"ph", "X"},
+                          {"ts", static_cast<double>(e.start_ns) * 1e-3},
+                          {"dur", static_cast<double>(e.end_ns - e.start_ns) * 1e-3},
+                          {"pid", 0},
+                          {"tid", e.thread},
+                          {"args", {{"block", e.block}, {"step", e.step}}}});
+    io::write_text_atomic(path, nlohmann::json{{"traceEvents", events},
+                                               {"displayTimeUnit", "ms"}}
+                                    .dump());
+}
+
+// --- snapshots ------------------------------------------------------------
+
+template <int Dim>
+void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
+                    const std::map<std::string, std::string>& parameters) {
+    using engine::Field;
+    const auto& p = sim.particles();
+    const std::size_t n = p.size();
+    io::SnapshotData snap;
+    snap.dimension = Dim;
+    const auto& box = sim.scene().box;
+    for (int d = 0; d < Dim; ++d) {
+        snap.box_size[d] = box.length(d);
+        snap.periodic[d] = box.periodic[d];
+    }
+    snap.time = sim.time();
+    snap.run_name = "spmhd";
+    snap.code_version = "0.1.0";
+    snap.parameters = parameters;
+    snap.hydro_scheme = {{"Kernel function", physics::kernel_name(sim.scene().numerics.kernel)},
+                         {"Kernel target N_ngb", ""},
+                         {"hfact", std::to_string(sim.hfact())},
+                         {"Viscosity switch", "constant"},
+                         {"Conductivity switch", sim.scene().conductivity ? "constant" : "off"}};
+    auto vec3 = [&](Field f, bool shift) {
+        std::vector<double> out(3 * n, 0.0);
+        for (int d = 0; d < Dim; ++d) {
+            const double* x = p.col(f, d);
+            // Coordinates relative to the box corner, as SWIFT writes them.
+            const double origin = shift ? box.lo[d] : 0.0;
+            for (std::size_t i = 0; i < n; ++i) out[3 * i + d] = x[i] - origin;
+        }
+        return out;
+    };
+    auto scalar = [&](Field f) {
+        const double* x = p.col(f);
+        return std::vector<double>(x, x + n);
+    };
+    snap.add("Coordinates", 3, vec3(Field::position, true));
+    snap.add("Velocities", 3, vec3(Field::velocity, false));
+    snap.add("Masses", 1, scalar(Field::mass));
+    snap.add("SmoothingLengths", 1, scalar(Field::smoothing_length));
+    snap.add("Densities", 1, scalar(Field::density));
+    if (p.has(Field::internal_energy))
+        snap.add("InternalEnergies", 1, scalar(Field::internal_energy));
+    snap.add("Pressures", 1, scalar(Field::pressure));
+    snap.add("ViscosityParameters", 1, scalar(Field::alpha_visc));
+    if (p.has(Field::alpha_cond)) snap.add("ConductivityParameters", 1, scalar(Field::alpha_cond));
+    snap.add_ids("ParticleIDs", p.ids());
+    io::write_snapshot(path, snap);
+}
+
+// --- the run loop ---------------------------------------------------------
+
+template <int Dim>
+void Run<Dim>::log_row(const engine::Simulation<Dim>& sim) {
+    const auto s = sim.sums();
+    std::ostringstream os;
+    os << std::setprecision(12) << sim.time() << ',' << sim.steps() << ',' << s.kinetic << ','
+       << s.thermal << ',' << s.total();
+    for (int d = 0; d < 3; ++d) os << ',' << (d < Dim ? s.momentum[d] : 0.0);
+    energy_rows_.push_back(os.str());
+}
+
+template <int Dim>
+void Run<Dim>::write_energy_csv() const {
+    std::string text = "time,step,kinetic,thermal,total,momentum_x,momentum_y,momentum_z\n";
+    for (const auto& r : energy_rows_) text += r + "\n";
+    io::write_text_atomic(opt_.out + "/energy.csv", text);
+}
+
+namespace {
+std::string snapshot_name(const std::string& dir, int index) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "/snapshot_%04d.hdf5", index);
+    return dir + buf;
+}
+} // namespace
+
+template <int Dim>
+RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& final_diagnostics,
+                            const Diagnostics& on_output) {
+    using clock = std::chrono::steady_clock;
+    RunResult result;
+    const int threads = tbb::this_task_arena::max_concurrency();
+    std::filesystem::create_directories(opt_.out);
+    sim.set_schedule(schedule_from(opt_));
+    sim.enable_trace(!opt_.trace.empty());
+    nlohmann::json summary = {{"app", app_},
+                              {"particles", sim.particles().size()},
+                              {"dimension", Dim},
+                              {"threads", threads},
+                              {"schedule", opt_.schedule},
+                              {"kernel", opt_.kernel},
+                              {"parameters", parameters_}};
+    nlohmann::json outputs = nlohmann::json::array();
+    int snap_index = 0;
+    const auto t_start = clock::now();
+    auto last_progress = t_start;
+
+    auto output = [&]() {
+        if (!opt_.no_snapshots)
+            write_snapshot(snapshot_name(opt_.out, snap_index), sim, parameters_);
+        nlohmann::json entry = {{"index", snap_index}, {"time", sim.time()}};
+        if (on_output) on_output(sim, entry);
+        outputs.push_back(entry);
+        ++snap_index;
+        write_energy_csv();
+    };
+
+    try {
+        sim.initialise();
+        log_row(sim);
+        output();
+        double next_out = std::min(opt_.dt_out, opt_.t_end);
+        // Stop a hair before t_end so round-off never adds a sliver step.
+        const double eps = 1e-12 * opt_.t_end;
+        while (sim.time() < opt_.t_end - eps) {
+            sim.step(next_out - sim.time());
+            log_row(sim);
+            if (sim.time() >= next_out - eps) {
+                output();
+                next_out = std::min(next_out + opt_.dt_out, opt_.t_end);
+            }
+            const auto now = clock::now();
+            if (!opt_.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
+                last_progress = now;
+                const double elapsed = std::chrono::duration<double>(now - t_start).count();
+                const double eta = elapsed * (opt_.t_end - sim.time()) / std::max(sim.time(), 1e-30);
+                std::fprintf(stderr, "step %6zu  t = %.5g  dt = %.3e  elapsed %.1f s  ETA %.1f s\n",
+                             sim.steps(), sim.time(), sim.next_dt(), elapsed, eta);
+            }
+        }
+    } catch (const engine::NumericalError& e) {
+        result.exit_code = exit_unstable;
+        result.message = e.what();
+        std::cerr << "error: run went unstable: " << e.what()
+                  << "\n(the last good snapshot is kept: " << snap_index << " written)\n";
+    }
+    result.wall_seconds = std::chrono::duration<double>(clock::now() - t_start).count();
+    result.steps = sim.steps();
+    // The graph time is what the table splits; prologue sweeps are in it too.
+    const double wall = sim.timers().wall() + sim.timers().busy("drift") / threads +
+                        sim.timers().busy("neighbours") / threads;
+    summary["timing"] = timing_table(sim, wall, threads, !opt_.quiet || true);
+    summary["wall_seconds"] = result.wall_seconds;
+    summary["steps"] = sim.steps();
+    summary["t_end"] = sim.time();
+    summary["neighbour_rebuilds"] = sim.stats().rebuilds;
+    summary["density_evaluations_per_particle_step"] =
+        static_cast<double>(sim.stats().density_evaluations) /
+        (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
+    summary["outputs"] = outputs;
+    summary["status"] = result.exit_code == exit_ok ? "ok" : "unstable";
+    if (!result.message.empty()) summary["error"] = result.message;
+    nlohmann::json diag = nlohmann::json::object();
+    if (result.exit_code == exit_ok && final_diagnostics) final_diagnostics(sim, diag);
+    summary["diagnostics"] = diag;
+    write_energy_csv();
+    io::write_text_atomic(opt_.out + "/summary.json", summary.dump(2));
+    if (!opt_.trace.empty()) write_trace(opt_.trace, sim.timers());
+    return result;
+}
+
+template nlohmann::json timing_table<1>(const engine::Simulation<1>&, double, int, bool);
+template nlohmann::json timing_table<2>(const engine::Simulation<2>&, double, int, bool);
+template nlohmann::json timing_table<3>(const engine::Simulation<3>&, double, int, bool);
+template void write_snapshot<1>(const std::string&, const engine::Simulation<1>&,
+                                const std::map<std::string, std::string>&);
+template void write_snapshot<2>(const std::string&, const engine::Simulation<2>&,
+                                const std::map<std::string, std::string>&);
+template void write_snapshot<3>(const std::string&, const engine::Simulation<3>&,
+                                const std::map<std::string, std::string>&);
+template class Run<1>;
+template class Run<2>;
+template class Run<3>;
+
+} // namespace apps

@@ -1,0 +1,45 @@
+// Flags every app shares, parsed with CLI11 (config files included).
+//
+//   CLI::App app{"Sod shock tube"};
+//   apps::CommonOptions opt;
+//   opt.n = 800; opt.t_end = 0.2;                  // app defaults
+//   apps::add_common_options(app, opt, "particles per unit length in the left state");
+//   CLI11_PARSE(app, argc, argv);
+#pragma once
+
+#include "engine/scene.hpp"
+#include "engine/step_graph.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace apps {
+
+struct CommonOptions {
+    std::string out = "out";
+    int threads = 0; // 0: all cores
+    double t_end = 1.0;
+    double dt_out = 0.1;
+    std::string kernel = "cubic";
+    std::string schedule = "graph";
+    std::string trace;
+    int n = 64;
+    double hfact = 0; // 0: the kernel's default
+    double courant = 0.3;
+    double force_factor = 0.25;
+    double alpha = 1.0;
+    double beta = 2.0;
+    double alpha_u = 1.0; // 0 turns conduction off
+    std::size_t block_size = 0;
+    bool quiet = false;
+    bool no_plot = false;
+    bool no_snapshots = false;
+};
+
+void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_meaning);
+
+engine::Schedule schedule_from(const CommonOptions& opt);
+engine::NumericsConfig numerics_from(const CommonOptions& opt);
+
+} // namespace apps

@@ -1,0 +1,1 @@
+# Benchmarks are added in bench/CMakeLists.txt

@@ -1,0 +1,168 @@
+#include "engine/neighbours.hpp"
+
+#include <nanoflann.hpp>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace engine {
+namespace {
+
+template <int Dim>
+struct SoaCloud {
+    std::array<const double*, Dim> x;
+    std::size_t n;
+    std::size_t kdtree_get_point_count() const { return n; }
+    double kdtree_get_pt(std::size_t i, std::size_t d) const { return x[d][i]; }
+    template <class BBox>
+    bool kdtree_get_bbox(BBox&) const {
+        return false;
+    }
+};
+
+template <int Dim>
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, SoaCloud<Dim>>,
+                                                 SoaCloud<Dim>, Dim, std::uint32_t>;
+
+template <int Dim>
+void check_box(const Box<Dim>& box, const double* radius, std::size_t n) {
+    const double rmax = n ? *std::max_element(radius, radius + n) : 0.0;
+    for (int d = 0; d < Dim; ++d)
+        if (box.periodic[d] && box.length(d) <= 2.0 * rmax)
+            throw std::runtime_error("periodic box length " + std::to_string(box.length(d)) +
+                                     " along axis " + std::to_string(d) +
+                                     " is not larger than twice the neighbour search radius " +
+                                     std::to_string(rmax) + ": use more particles");
+}
+
+// Merges the directed lists (b within r_s,a of a) with their transpose so that
+// every list holds b if either particle's sphere contains the other.
+NeighbourLists symmetrise(std::vector<std::vector<std::uint32_t>>& directed) {
+    const std::size_t n = directed.size();
+    std::vector<std::uint64_t> tcount(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        for (auto j : directed[i]) ++tcount[j + 1];
+    for (std::size_t i = 0; i < n; ++i) tcount[i + 1] += tcount[i];
+    std::vector<std::uint32_t> transpose(tcount[n]);
+    {
+        std::vector<std::uint64_t> fill(tcount.begin(), tcount.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) // i ascending: each transposed list is sorted
+            for (auto j : directed[i]) transpose[fill[j]++] = static_cast<std::uint32_t>(i);
+    }
+    std::vector<std::vector<std::uint32_t>> merged(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        auto& own = directed[i];
+        std::sort(own.begin(), own.end());
+        auto& out = merged[i];
+        out.reserve(own.size() + (tcount[i + 1] - tcount[i]));
+        std::set_union(own.begin(), own.end(), transpose.begin() + static_cast<long>(tcount[i]),
+                       transpose.begin() + static_cast<long>(tcount[i + 1]),
+                       std::back_inserter(out));
+    });
+    NeighbourLists lists;
+    lists.offset.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) lists.offset[i + 1] = lists.offset[i] + merged[i].size();
+    lists.index.resize(lists.offset[n]);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        std::copy(merged[i].begin(), merged[i].end(), lists.index.begin() +
+                                                          static_cast<long>(lists.offset[i]));
+    });
+    return lists;
+}
+
+// Every periodic image shift of a query point whose sphere crosses the box.
+template <int Dim, class Fn>
+void for_each_image(const Box<Dim>& box, const double* p, double r, Fn&& fn) {
+    std::array<double, Dim> shift{};
+    auto recurse = [&](auto&& self, int d) -> void {
+        if (d == Dim) {
+            fn(shift);
+            return;
+        }
+        shift[d] = 0;
+        self(self, d + 1);
+        if (!box.periodic[d]) return;
+        const double L = box.length(d);
+        if (p[d] - box.lo[d] < r) {
+            shift[d] = L;
+            self(self, d + 1);
+        }
+        if (box.hi[d] - p[d] < r) {
+            shift[d] = -L;
+            self(self, d + 1);
+        }
+        shift[d] = 0;
+    };
+    recurse(recurse, 0);
+}
+
+} // namespace
+
+template <int Dim>
+NeighbourLists NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x,
+                                           const double* radius, std::size_t n) const {
+    check_box(box_, radius, n);
+    SoaCloud<Dim> cloud{x, n};
+    Tree<Dim> tree(Dim, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    std::vector<std::vector<std::uint32_t>> directed(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
+        std::vector<std::pair<std::uint32_t, double>> matches;
+        const nanoflann::SearchParams params(32, 0.0f, false);
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            double p[Dim];
+            for (int d = 0; d < Dim; ++d) p[d] = x[d][i];
+            auto& out = directed[i];
+            for_each_image<Dim>(box_, p, radius[i], [&](const std::array<double, Dim>& s) {
+                double q[Dim];
+                for (int d = 0; d < Dim; ++d) q[d] = p[d] + s[d];
+                matches.clear();
+                tree.radiusSearch(q, radius[i] * radius[i], matches, params);
+                for (const auto& mt : matches)
+                    if (mt.first != i) out.push_back(mt.first);
+            });
+        }
+    });
+    return symmetrise(directed);
+}
+
+template <int Dim>
+NeighbourLists brute_force_neighbours(const Box<Dim>& box, const std::array<const double*, Dim>& x,
+                                      const double* radius, std::size_t n) {
+    check_box(box, radius, n);
+    std::vector<std::vector<std::uint32_t>> lists(n);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+            if (i == j) continue;
+            double r2 = 0;
+            for (int d = 0; d < Dim; ++d) {
+                double dx = x[d][i] - x[d][j];
+                if (box.periodic[d]) dx -= box.length(d) * std::round(dx / box.length(d));
+                r2 += dx * dx;
+            }
+            const double r = std::max(radius[i], radius[j]);
+            if (r2 < r * r) lists[i].push_back(static_cast<std::uint32_t>(j));
+        }
+    NeighbourLists out;
+    out.offset.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        out.offset[i + 1] = out.offset[i] + lists[i].size();
+        out.index.insert(out.index.end(), lists[i].begin(), lists[i].end());
+    }
+    return out;
+}
+
+template class NeighbourSearch<1>;
+template class NeighbourSearch<2>;
+template class NeighbourSearch<3>;
+template NeighbourLists brute_force_neighbours<1>(const Box<1>&, const std::array<const double*, 1>&,
+                                                  const double*, std::size_t);
+template NeighbourLists brute_force_neighbours<2>(const Box<2>&, const std::array<const double*, 2>&,
+                                                  const double*, std::size_t);
+template NeighbourLists brute_force_neighbours<3>(const Box<3>&, const std::array<const double*, 3>&,
+                                                  const double*, std::size_t);
+
+} // namespace engine

@@ -1,0 +1,61 @@
+// Cached neighbour lists from nanoflann's KD-tree, periodic images included.
+//
+//   engine::NeighbourSearch<3> search(box);
+//   engine::NeighbourLists lists = search.build(x, search_radius, n);
+//   for (auto j : lists.of(i)) ...   // sorted, self excluded, symmetric
+//
+// A list holds every b with r_ab < max(r_s,a, r_s,b) (r_s the search radius,
+// R h times a skin), so gather-form force loops that need both h_a and h_b
+// see every interacting pair. Lists are sorted by index: a fixed summation
+// order makes results bitwise independent of thread count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace engine {
+
+template <int Dim>
+struct Box {
+    std::array<double, Dim> lo{}, hi{};
+    std::array<bool, Dim> periodic{};
+    double length(int d) const { return hi[d] - lo[d]; }
+    std::array<double, Dim> periods() const {
+        std::array<double, Dim> p{};
+        for (int d = 0; d < Dim; ++d) p[d] = periodic[d] ? length(d) : 0.0;
+        return p;
+    }
+};
+
+struct NeighbourLists {
+    std::vector<std::uint64_t> offset; // size n + 1
+    std::vector<std::uint32_t> index;
+    std::span<const std::uint32_t> of(std::size_t i) const {
+        return {index.data() + offset[i], index.data() + offset[i + 1]};
+    }
+    std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
+    std::size_t total() const { return index.size(); }
+};
+
+template <int Dim>
+class NeighbourSearch {
+public:
+    explicit NeighbourSearch(Box<Dim> box) : box_(box) {}
+    // x[d] points at n coordinates; radius[i] is particle i's search radius.
+    // Throws std::runtime_error when a periodic box is shorter than twice the
+    // largest radius (the minimum image would be ambiguous).
+    NeighbourLists build(const std::array<const double*, Dim>& x, const double* radius,
+                         std::size_t n) const;
+
+private:
+    Box<Dim> box_;
+};
+
+// Reference O(n^2) search with the same semantics, for tests.
+template <int Dim>
+NeighbourLists brute_force_neighbours(const Box<Dim>& box, const std::array<const double*, Dim>& x,
+                                      const double* radius, std::size_t n);
+
+} // namespace engine

@@ -1,0 +1,81 @@
+// Structure-of-arrays particle store holding only the fields a scene allocates.
+//
+//   engine::Particles<3> p(n, {Field::position, Field::velocity, Field::mass});
+//   double* vx = p.col(Field::velocity, 0);
+//   p.has(Field::density);   // false: a hydro scene never pays for MHD arrays
+#pragma once
+
+#include "engine/fields.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+template <int Dim>
+class Particles {
+public:
+    Particles() = default;
+    Particles(std::size_t n, FieldSet fields) { resize(n, fields); }
+
+    void resize(std::size_t n, FieldSet fields) {
+        n_ = n;
+        ids_.assign(n, 0);
+        for (std::size_t i = 0; i < n; ++i) ids_[i] = static_cast<std::int64_t>(i);
+        fields.for_each([&](Field f) { allocate(f); });
+    }
+    void allocate(Field f) {
+        auto& cols = columns_[index(f)];
+        if (!cols.empty()) return;
+        cols.assign(static_cast<std::size_t>(component_count<Dim>(f)), std::vector<double>(n_, 0.0));
+        allocated_.set(f);
+    }
+
+    std::size_t size() const { return n_; }
+    bool has(Field f) const { return allocated_.has(f); }
+    FieldSet allocated() const { return allocated_; }
+
+    double* col(Field f, int c = 0) { return checked(f, c).data(); }
+    const double* col(Field f, int c = 0) const {
+        return const_cast<Particles*>(this)->checked(f, c).data();
+    }
+    // nullptr when the field is not allocated (optional inputs of a stage).
+    const double* col_or_null(Field f, int c = 0) const {
+        return has(f) ? col(f, c) : nullptr;
+    }
+    std::vector<std::int64_t>& ids() { return ids_; }
+    const std::vector<std::int64_t>& ids() const { return ids_; }
+
+    // Reorders every allocated column: new particle i is old particle order[i].
+    void permute(const std::vector<std::uint32_t>& order) {
+        std::vector<double> tmp(n_);
+        for (auto& cols : columns_)
+            for (auto& c : cols) {
+                for (std::size_t i = 0; i < n_; ++i) tmp[i] = c[order[i]];
+                c.swap(tmp);
+            }
+        std::vector<std::int64_t> idtmp(n_);
+        for (std::size_t i = 0; i < n_; ++i) idtmp[i] = ids_[order[i]];
+        ids_.swap(idtmp);
+    }
+
+private:
+    static std::size_t index(Field f) { return static_cast<std::size_t>(f); }
+    std::vector<double>& checked(Field f, int c) {
+        auto& cols = columns_[index(f)];
+        if (c < 0 || static_cast<std::size_t>(c) >= cols.size())
+            throw std::logic_error("particle field '" + std::string(field_name(f)) +
+                                   "' component " + std::to_string(c) + " is not allocated");
+        return cols[static_cast<std::size_t>(c)];
+    }
+
+    std::size_t n_ = 0;
+    FieldSet allocated_;
+    std::vector<std::int64_t> ids_;
+    std::array<std::vector<std::vector<double>>, static_cast<std::size_t>(Field::count)> columns_;
+};
+
+} // namespace engine

@@ -1,0 +1,62 @@
+// A scene: what a problem needs from the engine (DESIGN section 6).
+//
+//   engine::Scene<1> scene;
+//   scene.box = {{-0.5}, {1.5}, {true}};
+//   scene.eos = engine::Adiabatic{1.4};
+//   scene.conductivity = engine::ConductivityConst{1.0};
+//
+// The engine allocates only the fields these choices need and builds only
+// their stages; physics options are typed variants, not flags.
+#pragma once
+
+#include "engine/neighbours.hpp"
+#include "physics/kernels.hpp"
+
+#include <optional>
+#include <string>
+#include <variant>
+
+namespace engine {
+
+struct Adiabatic {
+    double gamma = 5.0 / 3.0;
+};
+struct Isothermal {
+    double sound_speed = 1.0;
+};
+using Eos = std::variant<Adiabatic, Isothermal>;
+
+// Viscosity switches (later issues add evolved ones beside this).
+struct ViscosityConst {
+    double alpha = 1.0;
+};
+using ViscositySwitch = std::variant<ViscosityConst>;
+
+struct ConductivityConst {
+    double alpha_u = 1.0;
+};
+using ConductivitySwitch = std::variant<ConductivityConst>;
+
+struct NumericsConfig {
+    physics::AnyKernel kernel = physics::CubicSpline{};
+    double hfact = 0; // 0: the kernel's default
+    double h_tolerance = 1e-4;
+    double courant = 0.3;
+    double force_factor = 0.25;
+    double beta = 2.0;       // quadratic viscosity term
+    double skin = 0.15;      // neighbour search radius = R h (1 + skin)
+    std::size_t block_size = 0; // 0: chosen from N, never from the thread count
+};
+
+template <int Dim>
+struct Scene {
+    Box<Dim> box;
+    Eos eos = Adiabatic{};
+    std::optional<ViscositySwitch> viscosity = ViscosityConst{};
+    std::optional<ConductivitySwitch> conductivity; // off unless asked for
+    NumericsConfig numerics;
+
+    bool adiabatic() const { return std::holds_alternative<Adiabatic>(eos); }
+};
+
+} // namespace engine

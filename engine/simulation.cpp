@@ -1,0 +1,581 @@
+#include "engine/simulation.hpp"
+
+#include "physics/density.hpp"
+#include "physics/eos.hpp"
+#include "physics/hydro.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <type_traits>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace engine {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Interleaves the bits of quantised coordinates (Morton / Z order), so that
+// particles close in space are close in memory and blocks are compact.
+template <int Dim>
+std::uint64_t morton_key(const std::array<std::uint32_t, Dim>& c) {
+    constexpr int bits = Dim == 1 ? 63 : Dim == 2 ? 31 : 21;
+    std::uint64_t key = 0;
+    for (int b = bits - 1; b >= 0; --b)
+        for (int d = 0; d < Dim; ++d) key = (key << 1) | ((c[d] >> b) & 1u);
+    return key;
+}
+
+std::size_t default_block_size(std::size_t n) {
+    // Independent of the thread count, so block-ordered sums are too.
+    return std::clamp<std::size_t>(n / 128, 64, 2048);
+}
+
+} // namespace
+
+template <int Dim>
+Simulation<Dim>::Simulation(Scene<Dim> scene, Particles<Dim> initial)
+    : scene_(std::move(scene)), p_(std::move(initial)),
+      hfact_(scene_.numerics.hfact > 0 ? scene_.numerics.hfact
+                                       : physics::kernel_default_hfact(scene_.numerics.kernel)),
+      search_(scene_.box) {
+    for (Field f : {Field::position, Field::velocity, Field::mass, Field::smoothing_length})
+        if (!p_.has(f))
+            throw std::invalid_argument("initial conditions lack the field '" +
+                                        std::string(field_name(f)) + "'");
+    if (scene_.adiabatic() && !p_.has(Field::internal_energy))
+        throw std::invalid_argument("an adiabatic scene needs initial internal energies");
+    block_size_ = scene_.numerics.block_size ? scene_.numerics.block_size
+                                             : default_block_size(p_.size());
+    allocate_fields();
+}
+
+template <int Dim>
+Simulation<Dim>::~Simulation() = default;
+
+template <int Dim>
+void Simulation<Dim>::allocate_fields() {
+    for (Field f : {Field::velocity_half, Field::velocity_pred, Field::acceleration, Field::density,
+                    Field::omega, Field::pressure, Field::sound_speed, Field::div_v, Field::curl_v,
+                    Field::alpha_visc, Field::vsig_max})
+        p_.allocate(f);
+    if (scene_.adiabatic())
+        for (Field f : {Field::internal_energy_half, Field::internal_energy_pred, Field::dudt})
+            p_.allocate(f);
+    else if (scene_.conductivity)
+        throw std::invalid_argument("conductivity needs an adiabatic equation of state");
+    if (scene_.conductivity) p_.allocate(Field::alpha_cond);
+}
+
+// --- neighbour lists ------------------------------------------------------
+
+template <int Dim>
+void Simulation<Dim>::rebuild_neighbours() {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = p_.size();
+    // Sort along the space-filling curve (ties by id: deterministic).
+    std::array<double, Dim> lo, span;
+    for (int d = 0; d < Dim; ++d) {
+        const double* x = p_.col(Field::position, d);
+        const auto [mn, mx] = std::minmax_element(x, x + n);
+        lo[d] = scene_.box.periodic[d] ? scene_.box.lo[d] : *mn;
+        span[d] = std::max(scene_.box.periodic[d] ? scene_.box.length(d) : *mx - *mn, 1e-300);
+    }
+    constexpr int bits = Dim == 1 ? 63 : Dim == 2 ? 31 : 21;
+    const double scale = std::ldexp(1.0, std::min(bits, 31)) - 1.0;
+    std::vector<std::uint64_t> key(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        std::array<std::uint32_t, Dim> c;
+        for (int d = 0; d < Dim; ++d) {
+            const double s = std::clamp((p_.col(Field::position, d)[i] - lo[d]) / span[d], 0.0, 1.0);
+            c[d] = static_cast<std::uint32_t>(s * scale);
+        }
+        key[i] = Dim == 1 ? c[0] : morton_key<Dim>(c);
+    });
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    const auto& ids = p_.ids();
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return key[a] != key[b] ? key[a] < key[b] : ids[a] < ids[b];
+    });
+    p_.permute(order);
+
+    const double R = physics::kernel_radius(scene_.numerics.kernel);
+    search_radius_.resize(n);
+    const double* h = p_.col(Field::smoothing_length);
+    for (std::size_t i = 0; i < n; ++i) search_radius_[i] = R * h[i] * (1.0 + scene_.numerics.skin);
+    std::array<const double*, Dim> x;
+    for (int d = 0; d < Dim; ++d) {
+        x[d] = p_.col(Field::position, d);
+        x_build_[d].assign(x[d], x[d] + n);
+    }
+    lists_ = search_.build(x, search_radius_.data(), n);
+
+    // Halo of each block: the blocks holding its particles' neighbours.
+    const std::size_t nb = (n + block_size_ - 1) / block_size_;
+    BlockHalos halos(nb);
+    tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
+        std::vector<char> mark(nb, 0);
+        mark[b] = 1;
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i)
+            for (auto j : lists_.of(i)) mark[j / block_size_] = 1;
+        for (std::size_t c = 0; c < nb; ++c)
+            if (mark[c]) halos[b].push_back(static_cast<std::uint32_t>(c));
+    });
+    block_dt_.assign(nb, 0);
+    block_h_limited_.assign(nb, 0);
+    block_density_evals_.assign(nb, 0);
+    block_sums_.assign(nb, {});
+    graph_.build(make_stages(), halos);
+    failure_.assign(graph_.stage_count(), std::vector<long>(nb, -1));
+    failure_field_.assign(graph_.stage_count(), std::vector<Field>(nb, Field::position));
+    dmax_ = 0;
+    ++stats_.rebuilds;
+    timers_.add("neighbours", seconds_since(t0) * tbb::this_task_arena::max_concurrency());
+}
+
+template <int Dim>
+double max_displacement2(const Particles<Dim>& p, const std::array<std::vector<double>, Dim>& x0,
+                         const physics::PeriodicWrap<Dim>& wrap) {
+    double dmax2 = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double s = 0;
+        for (int d = 0; d < Dim; ++d) {
+            const double dx = wrap.apply(p.col(Field::position, d)[i] - x0[d][i], d);
+            s += dx * dx;
+        }
+        dmax2 = std::max(dmax2, s);
+    }
+    return dmax2;
+}
+
+template <int Dim>
+bool Simulation<Dim>::lists_valid() {
+    if (lists_.offset.empty()) return false;
+    const physics::PeriodicWrap<Dim> wrap(scene_.box.periods());
+    dmax_ = std::sqrt(max_displacement2<Dim>(p_, x_build_, wrap));
+    const double dmax = dmax_;
+    const double R = physics::kernel_radius(scene_.numerics.kernel);
+    const double* h = p_.col(Field::smoothing_length);
+    // Leave room for h to grow by a few per cent during this step's density solve.
+    for (std::size_t i = 0; i < p_.size(); ++i)
+        if (R * h[i] * 1.03 + 2.0 * dmax > search_radius_[i]) return false;
+    return true;
+}
+
+// --- stages ---------------------------------------------------------------
+// Each stage declares what it reads (own particles, halo) and writes; the
+// step graph derives its edges from that. Bodies are plain loops over the
+// block's particles calling the per-particle physics.
+
+template <int Dim>
+std::vector<Stage> Simulation<Dim>::make_stages() {
+    using F = Field;
+    const bool adiabatic = scene_.adiabatic();
+    const bool conduction = scene_.conductivity.has_value();
+    FieldSet dens_own{F::position, F::mass, F::smoothing_length};
+    if (adiabatic) dens_own.set(F::internal_energy_pred);
+    const FieldSet kinematics{F::position, F::velocity_pred, F::mass};
+    FieldSet force_halo{F::position, F::velocity_pred, F::mass,        F::smoothing_length,
+                        F::density,  F::omega,         F::pressure,    F::sound_speed,
+                        F::alpha_visc};
+    if (conduction) {
+        force_halo.set(F::alpha_cond);
+        force_halo.set(F::internal_energy_pred);
+    }
+    FieldSet switch_writes{F::alpha_visc};
+    if (conduction) switch_writes.set(F::alpha_cond);
+    FieldSet kick_own{F::velocity_half, F::acceleration, F::smoothing_length, F::vsig_max};
+    FieldSet kick_writes{F::velocity};
+    if (adiabatic) {
+        kick_own.set(F::internal_energy_half);
+        kick_own.set(F::dudt);
+        kick_writes.set(F::internal_energy);
+    }
+    FieldSet force_writes{F::acceleration, F::vsig_max};
+    if (adiabatic) force_writes.set(F::dudt);
+
+    std::vector<Stage> st;
+    std::visit(
+        [&](auto kernel) {
+            using K = decltype(kernel);
+            st.push_back({"density", dens_own, {F::position, F::mass},
+                          {F::smoothing_length, F::density, F::omega, F::pressure, F::sound_speed},
+                          [this](std::size_t b) { density_block<K>(b); }});
+            st.push_back({"gradients", kinematics | FieldSet{F::smoothing_length, F::density, F::omega},
+                          kinematics, {F::div_v, F::curl_v},
+                          [this](std::size_t b) { gradients_block<K>(b); }});
+            st.push_back({"switches", {F::div_v, F::curl_v, F::sound_speed, F::smoothing_length},
+                          {}, switch_writes, [this](std::size_t b) { switches_block(b); }});
+            st.push_back({"forces", force_halo, force_halo, force_writes,
+                          [this](std::size_t b) { forces_block<K>(b); }});
+        },
+        scene_.numerics.kernel);
+    st.push_back({"integrate", kick_own, {}, kick_writes,
+                  [this](std::size_t b) { integrate_block(b); }});
+    FieldSet diag_own{F::velocity, F::mass};
+    if (adiabatic) diag_own.set(F::internal_energy);
+    st.push_back({"diagnostics", diag_own, {}, {}, [this](std::size_t b) { diagnostics_block(b); }});
+
+    // Every stage checks what it wrote, so a NaN names the stage that made it.
+    for (std::size_t s = 0; s < st.size(); ++s)
+        st[s].run = [this, s, body = std::move(st[s].run)](std::size_t b) {
+            body(b);
+            check_finite(s, b);
+        };
+    return st;
+}
+
+template <int Dim>
+physics::HydroInputs<Dim> Simulation<Dim>::hydro_inputs() const {
+    using F = Field;
+    physics::HydroInputs<Dim> in;
+    for (int d = 0; d < Dim; ++d) {
+        in.x[d] = p_.col(F::position, d);
+        in.v[d] = p_.col(F::velocity_pred, d);
+    }
+    in.m = p_.col(F::mass);
+    in.h = p_.col(F::smoothing_length);
+    in.rho = p_.col(F::density);
+    in.omega = p_.col(F::omega);
+    in.P = p_.col(F::pressure);
+    in.cs = p_.col(F::sound_speed);
+    in.u = p_.col_or_null(F::internal_energy_pred);
+    in.alpha = p_.col(F::alpha_visc);
+    in.alpha_u = p_.col_or_null(F::alpha_cond);
+    in.beta = scene_.numerics.beta;
+    in.wrap = physics::PeriodicWrap<Dim>(scene_.box.periods());
+    return in;
+}
+
+template <int Dim>
+template <class K>
+void Simulation<Dim>::density_block(std::size_t b) {
+    using F = Field;
+    physics::DensityInputs<Dim> in;
+    for (int d = 0; d < Dim; ++d) in.x[d] = p_.col(F::position, d);
+    in.m = p_.col(F::mass);
+    in.wrap = physics::PeriodicWrap<Dim>(scene_.box.periods());
+    physics::DensityParams prm;
+    prm.hfact = hfact_;
+    prm.tolerance = scene_.numerics.h_tolerance;
+    double* h = p_.col(F::smoothing_length);
+    double* rho = p_.col(F::density);
+    double* omega = p_.col(F::omega);
+    double* P = p_.col(F::pressure);
+    double* cs = p_.col(F::sound_speed);
+    const double* u = p_.col_or_null(F::internal_energy_pred);
+    std::vector<double> r2;
+    std::size_t evals = 0;
+    char limited = 0;
+    for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+        const auto nb = lists_.of(i);
+        r2.resize(nb.size());
+        // The list holds every b within R h_a as long as R h_a + 2 dmax <= r_s.
+        prm.h_max = (search_radius_[i] - 2.0 * dmax_) / K::radius;
+        const auto res =
+            physics::solve_density<Dim, K>(i, nb.data(), nb.size(), in, h[i], prm, r2.data());
+        h[i] = res.h;
+        rho[i] = res.rho;
+        omega[i] = res.omega;
+        evals += static_cast<std::size_t>(res.evaluations);
+        limited |= static_cast<char>(res.h_limited);
+        std::visit(
+            [&](const auto& eos) {
+                using E = std::decay_t<decltype(eos)>;
+                if constexpr (std::is_same_v<E, Adiabatic>) {
+                    const physics::AdiabaticEos e{eos.gamma};
+                    P[i] = e.pressure(rho[i], u[i]);
+                    cs[i] = e.sound_speed(rho[i], u[i]);
+                } else {
+                    const physics::IsothermalEos e{eos.sound_speed};
+                    P[i] = e.pressure(rho[i], 0);
+                    cs[i] = e.sound_speed(rho[i], 0);
+                }
+            },
+            scene_.eos);
+    }
+    block_density_evals_[b] = evals;
+    block_h_limited_[b] = limited;
+}
+
+template <int Dim>
+template <class K>
+void Simulation<Dim>::gradients_block(std::size_t b) {
+    const auto in = hydro_inputs();
+    double* divv = p_.col(Field::div_v);
+    constexpr int ncurl = component_count<Dim>(Field::curl_v);
+    std::array<double*, 3> curl{};
+    for (int c = 0; c < ncurl; ++c) curl[c] = p_.col(Field::curl_v, c);
+    for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+        const auto nb = lists_.of(i);
+        const auto g = physics::velocity_gradient<Dim, K>(i, nb.data(), nb.size(), in);
+        divv[i] = g.div_v;
+        if constexpr (Dim == 2) curl[0][i] = g.curl_v[2];
+        if constexpr (Dim == 3)
+            for (int c = 0; c < 3; ++c) curl[c][i] = g.curl_v[c];
+    }
+}
+
+template <int Dim>
+void Simulation<Dim>::switches_block(std::size_t b) {
+    // Constant switches for now; evolved switches add their rules here.
+    double* alpha = p_.col(Field::alpha_visc);
+    const double a0 = scene_.viscosity ? std::get<ViscosityConst>(*scene_.viscosity).alpha : 0.0;
+    for (std::size_t i = block_begin(b); i < block_end(b); ++i) alpha[i] = a0;
+    if (scene_.conductivity) {
+        double* au = p_.col(Field::alpha_cond);
+        const double au0 = std::get<ConductivityConst>(*scene_.conductivity).alpha_u;
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i) au[i] = au0;
+    }
+}
+
+template <int Dim>
+template <class K>
+void Simulation<Dim>::forces_block(std::size_t b) {
+    const auto in = hydro_inputs();
+    std::array<double*, Dim> a;
+    for (int d = 0; d < Dim; ++d) a[d] = p_.col(Field::acceleration, d);
+    double* dudt = p_.has(Field::dudt) ? p_.col(Field::dudt) : nullptr;
+    double* vsig = p_.col(Field::vsig_max);
+    auto loop = [&](auto adiabatic, auto conduction) {
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+            const auto nb = lists_.of(i);
+            const auto f = physics::hydro_force<Dim, K, decltype(adiabatic)::value,
+                                                decltype(conduction)::value>(i, nb.data(),
+                                                                             nb.size(), in);
+            for (int d = 0; d < Dim; ++d) a[d][i] = f.a[d];
+            if constexpr (decltype(adiabatic)::value) dudt[i] = f.dudt;
+            vsig[i] = f.vsig_max;
+        }
+    };
+    using T = std::true_type;
+    using Fa = std::false_type;
+    if (!scene_.adiabatic()) loop(Fa{}, Fa{});
+    else if (scene_.conductivity) loop(T{}, T{});
+    else loop(T{}, Fa{});
+}
+
+template <int Dim>
+void Simulation<Dim>::integrate_block(std::size_t b) {
+    using F = Field;
+    const double half = 0.5 * dt_;
+    const double* h = p_.col(F::smoothing_length);
+    const double* vsig = p_.col(F::vsig_max);
+    std::vector<double> a2(block_end(b) - block_begin(b), 0.0);
+    for (int d = 0; d < Dim; ++d) {
+        const double* a = p_.col(F::acceleration, d);
+        const double* vh = p_.col(F::velocity_half, d);
+        double* v = p_.col(F::velocity, d);
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+            v[i] = vh[i] + half * a[i];
+            a2[i - block_begin(b)] += a[i] * a[i];
+        }
+    }
+    if (p_.has(F::internal_energy)) {
+        const double* uh = p_.col(F::internal_energy_half);
+        const double* dudt = p_.col(F::dudt);
+        double* u = p_.col(F::internal_energy);
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i) u[i] = uh[i] + half * dudt[i];
+    }
+    // Courant and force conditions (DESIGN section 4).
+    double dt = std::numeric_limits<double>::infinity();
+    const auto& num = scene_.numerics;
+    for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+        if (vsig[i] > 0) dt = std::min(dt, num.courant * h[i] / vsig[i]);
+        const double amag = std::sqrt(a2[i - block_begin(b)]);
+        if (amag > 0) dt = std::min(dt, num.force_factor * std::sqrt(h[i] / amag));
+    }
+    block_dt_[b] = dt;
+}
+
+template <int Dim>
+void Simulation<Dim>::diagnostics_block(std::size_t b) {
+    GlobalSums<Dim> s;
+    const double* m = p_.col(Field::mass);
+    const double* u = p_.col_or_null(Field::internal_energy);
+    for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+        double v2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+            const double v = p_.col(Field::velocity, d)[i];
+            v2 += v * v;
+            s.momentum[d] += m[i] * v;
+        }
+        s.kinetic += 0.5 * m[i] * v2;
+        if (u) s.thermal += m[i] * u[i];
+    }
+    block_sums_[b] = s;
+}
+
+template <int Dim>
+void Simulation<Dim>::check_finite(std::size_t stage, std::size_t b) {
+    long bad = -1;
+    Field bad_field = Field::position;
+    graph_.stages()[stage].writes.for_each([&](Field f) {
+        if (bad >= 0 || !p_.has(f)) return;
+        for (int c = 0; c < component_count<Dim>(f); ++c) {
+            const double* x = p_.col(f, c);
+            for (std::size_t i = block_begin(b); i < block_end(b); ++i)
+                if (!std::isfinite(x[i])) {
+                    bad = static_cast<long>(i);
+                    bad_field = f;
+                    return;
+                }
+        }
+    });
+    failure_[stage][b] = bad;
+    failure_field_[stage][b] = bad_field;
+}
+
+template <int Dim>
+void Simulation<Dim>::check_errors() {
+    for (std::size_t s = 0; s < failure_.size(); ++s)
+        for (std::size_t b = 0; b < failure_[s].size(); ++b)
+            if (failure_[s][b] >= 0) {
+                const auto i = static_cast<std::size_t>(failure_[s][b]);
+                std::ostringstream os;
+                os << "non-finite " << field_name(failure_field_[s][b]) << " in stage '"
+                   << graph_.stages()[s].name << "' for particle id " << p_.ids()[i]
+                   << " at step " << steps_ << " (t = " << time_ << ")";
+                throw NumericalError(os.str());
+            }
+}
+
+// --- stepping -------------------------------------------------------------
+
+template <int Dim>
+void Simulation<Dim>::run_graph() {
+    const std::size_t nb = graph_.block_count();
+    for (int attempt = 0;; ++attempt) {
+        const auto t0 = std::chrono::steady_clock::now();
+        graph_.run(schedule_);
+        timers_.add_step_wall(seconds_since(t0));
+        const auto& runs = graph_.last_runs();
+        const std::int64_t offset = graph_.last_start_ns() - timers_.origin_ns();
+        for (std::size_t s = 0; s < graph_.stage_count(); ++s) {
+            double busy = 0;
+            for (std::size_t b = 0; b < nb; ++b) {
+                busy += static_cast<double>(runs[s][b].end_ns - runs[s][b].start_ns) * 1e-9;
+                if (timers_.keep_events)
+                    timers_.record({graph_.stages()[s].name, static_cast<std::uint32_t>(b), steps_,
+                                    runs[s][b].start_ns + offset, runs[s][b].end_ns + offset,
+                                    runs[s][b].thread});
+            }
+            timers_.add(graph_.stages()[s].name, busy);
+        }
+        check_errors();
+        const bool limited = std::any_of(block_h_limited_.begin(), block_h_limited_.end(),
+                                         [](char c) { return c != 0; });
+        if (!limited) break;
+        if (attempt >= 8)
+            throw NumericalError("smoothing lengths keep outgrowing the neighbour lists at step " +
+                                 std::to_string(steps_));
+        // Every stage is idempotent within a step (it reads start-of-step
+        // values, writes separate ones), so the step can simply run again.
+        ++stats_.reruns;
+        rebuild_neighbours();
+    }
+    reduce_blocks();
+}
+
+template <int Dim>
+void Simulation<Dim>::reduce_blocks() {
+    // Block order, whatever ran where: bitwise identical for any thread count.
+    GlobalSums<Dim> total;
+    double dt = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < block_sums_.size(); ++b) {
+        total.kinetic += block_sums_[b].kinetic;
+        total.thermal += block_sums_[b].thermal;
+        for (int d = 0; d < Dim; ++d) total.momentum[d] += block_sums_[b].momentum[d];
+        dt = std::min(dt, block_dt_[b]);
+        stats_.density_evaluations += block_density_evals_[b];
+    }
+    sums_ = total;
+    dt_next_ = dt;
+}
+
+template <int Dim>
+void Simulation<Dim>::initialise() {
+    using F = Field;
+    for (int d = 0; d < Dim; ++d) {
+        const double* v = p_.col(F::velocity, d);
+        std::copy(v, v + p_.size(), p_.col(F::velocity_half, d));
+        std::copy(v, v + p_.size(), p_.col(F::velocity_pred, d));
+    }
+    if (p_.has(F::internal_energy)) {
+        const double* u = p_.col(F::internal_energy);
+        std::copy(u, u + p_.size(), p_.col(F::internal_energy_half));
+        std::copy(u, u + p_.size(), p_.col(F::internal_energy_pred));
+    }
+    dt_ = 0;
+    rebuild_neighbours();
+    run_graph();
+}
+
+template <int Dim>
+void Simulation<Dim>::drift(double dt) {
+    using F = Field;
+    const auto t0 = std::chrono::steady_clock::now();
+    const double half = 0.5 * dt;
+    const std::size_t nb = graph_.block_count();
+    const auto& box = scene_.box;
+    tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
+        for (int d = 0; d < Dim; ++d) {
+            double* x = p_.col(F::position, d);
+            const double* v = p_.col(F::velocity, d);
+            const double* a = p_.col(F::acceleration, d);
+            double* vh = p_.col(F::velocity_half, d);
+            double* vp = p_.col(F::velocity_pred, d);
+            const double L = box.length(d);
+            for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+                vh[i] = v[i] + half * a[i];
+                double xn = x[i] + dt * vh[i];
+                if (box.periodic[d]) {
+                    if (xn >= box.hi[d]) xn -= L;
+                    else if (xn < box.lo[d]) xn += L;
+                }
+                x[i] = xn;
+                vp[i] = vh[i] + half * a[i];
+            }
+        }
+        if (p_.has(F::internal_energy)) {
+            const double* u = p_.col(F::internal_energy);
+            const double* dudt = p_.col(F::dudt);
+            double* uh = p_.col(F::internal_energy_half);
+            double* up = p_.col(F::internal_energy_pred);
+            for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+                uh[i] = u[i] + half * dudt[i];
+                up[i] = uh[i] + half * dudt[i];
+            }
+        }
+    });
+    timers_.add("drift", seconds_since(t0) * tbb::this_task_arena::max_concurrency());
+}
+
+template <int Dim>
+double Simulation<Dim>::step(double dt_max) {
+    if (lists_.offset.empty()) initialise();
+    dt_ = std::min(dt_next_, dt_max);
+    if (!(dt_ > 0) || !std::isfinite(dt_))
+        throw NumericalError("timestep " + std::to_string(dt_) + " at step " +
+                             std::to_string(steps_) + " is not positive and finite");
+    drift(dt_);
+    if (!lists_valid()) rebuild_neighbours();
+    run_graph();
+    time_ += dt_;
+    ++steps_;
+    return dt_;
+}
+
+template class Simulation<1>;
+template class Simulation<2>;
+template class Simulation<3>;
+
+} // namespace engine

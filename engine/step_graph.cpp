@@ -1,0 +1,127 @@
+#include "engine/step_graph.hpp"
+
+#include <tbb/flow_graph.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+
+namespace engine {
+namespace {
+std::int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
+} // namespace
+
+struct StepGraph::Impl {
+    tbb::flow::graph graph;
+    std::unique_ptr<tbb::flow::broadcast_node<tbb::flow::continue_msg>> root;
+    std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> nodes;
+};
+
+StepGraph::StepGraph() : impl_(std::make_unique<Impl>()) {}
+StepGraph::~StepGraph() = default;
+
+void StepGraph::derive_edges(const BlockHalos& halos) {
+    edges_.clear();
+    for (std::uint32_t s = 0; s < stages_.size(); ++s) {
+        const Stage& S = stages_[s];
+        for (std::uint32_t t = 0; t < s; ++t) {
+            const Stage& T = stages_[t];
+            const bool own = S.reads_own.intersects(T.writes) ||
+                             S.writes.intersects(T.reads_own | T.writes);
+            const bool halo = S.reads_halo.intersects(T.writes) ||
+                              S.writes.intersects(T.reads_halo);
+            for (std::uint32_t b = 0; b < blocks_; ++b) {
+                if (halo) {
+                    for (auto c : halos[b]) edges_.push_back({t, c, s, b});
+                } else if (own) {
+                    edges_.push_back({t, b, s, b});
+                }
+            }
+        }
+    }
+}
+
+void StepGraph::build(std::vector<Stage> stages, const BlockHalos& halos) {
+    stages_ = std::move(stages);
+    blocks_ = halos.size();
+    derive_edges(halos);
+    runs_.assign(stages_.size(), std::vector<NodeRun>(blocks_));
+    active_.assign(blocks_, 1);
+
+    impl_ = std::make_unique<Impl>();
+    auto& g = impl_->graph;
+    impl_->root = std::make_unique<tbb::flow::broadcast_node<tbb::flow::continue_msg>>(g);
+    impl_->nodes.clear();
+    impl_->nodes.reserve(stages_.size() * blocks_);
+    for (std::size_t s = 0; s < stages_.size(); ++s)
+        for (std::size_t b = 0; b < blocks_; ++b)
+            impl_->nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
+                g, [this, s, b](const tbb::flow::continue_msg&) { run_node(s, b); }));
+    std::vector<char> has_pred(impl_->nodes.size(), 0);
+    for (const Edge& e : edges_) {
+        auto& from = *impl_->nodes[e.from_stage * blocks_ + e.from_block];
+        auto& to = *impl_->nodes[e.to_stage * blocks_ + e.to_block];
+        tbb::flow::make_edge(from, to);
+        has_pred[e.to_stage * blocks_ + e.to_block] = 1;
+    }
+    for (std::size_t k = 0; k < impl_->nodes.size(); ++k)
+        if (!has_pred[k]) tbb::flow::make_edge(*impl_->root, *impl_->nodes[k]);
+}
+
+void StepGraph::run_node(std::size_t stage, std::size_t block) {
+    NodeRun& rec = runs_[stage][block];
+    rec.start_ns = now_ns() - step_start_ns_;
+    if (active_[block]) stages_[stage].run(block);
+    rec.end_ns = now_ns() - step_start_ns_;
+    rec.thread = tbb::this_task_arena::current_thread_index();
+}
+
+void StepGraph::run(Schedule schedule) {
+    step_start_ns_ = now_ns();
+    if (schedule == Schedule::graph) {
+        impl_->root->try_put(tbb::flow::continue_msg());
+        impl_->graph.wait_for_all();
+        return;
+    }
+    for (std::size_t s = 0; s < stages_.size(); ++s)
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_, 1), [&](const auto& r) {
+            for (std::size_t b = r.begin(); b != r.end(); ++b) run_node(s, b);
+        });
+}
+
+std::string StepGraph::to_json() const {
+    std::ostringstream os;
+    os << "{\"stages\":[";
+    for (std::size_t s = 0; s < stages_.size(); ++s) {
+        os << (s ? "," : "") << "{\"name\":\"" << stages_[s].name << "\",\"reads_own\":[";
+        auto list = [&](const FieldSet& f) {
+            bool first = true;
+            f.for_each([&](Field x) {
+                os << (first ? "" : ",") << '"' << field_name(x) << '"';
+                first = false;
+            });
+        };
+        list(stages_[s].reads_own);
+        os << "],\"reads_halo\":[";
+        list(stages_[s].reads_halo);
+        os << "],\"writes\":[";
+        list(stages_[s].writes);
+        os << "]}";
+    }
+    os << "],\"blocks\":" << blocks_ << ",\"edges\":[";
+    for (std::size_t k = 0; k < edges_.size(); ++k) {
+        const Edge& e = edges_[k];
+        os << (k ? "," : "") << "[\"" << stages_[e.from_stage].name << "\"," << e.from_block
+           << ",\"" << stages_[e.to_stage].name << "\"," << e.to_block << "]";
+    }
+    os << "]}";
+    return os.str();
+}
+
+} // namespace engine

@@ -1,0 +1,92 @@
+// The timestep as a oneTBB flow graph over particle blocks (DESIGN section 3).
+//
+// A stage is described once: its name, the fields it reads from its own
+// particles and from its halo (the blocks holding its neighbours), the fields
+// it writes, and a per-block function. Nodes and edges are derived from those
+// declarations, so adding a loop is a one-place change:
+//
+//   std::vector<engine::Stage> stages = {
+//       {"density", {Field::position}, {Field::position}, {Field::density}, density_fn},
+//       {"forces", {}, {Field::density}, {Field::acceleration}, force_fn}};
+//   engine::StepGraph g;
+//   g.build(stages, halos);        // when neighbour lists are rebuilt
+//   g.run(Schedule::graph);        // every step: one try_put, one wait_for_all
+//
+// Edges (stage S after an earlier stage T, blocks b and c in halo(b)):
+//   S reads own what T writes                 -> T(b) -> S(b)
+//   S reads halo what T writes                -> T(c) -> S(b)
+//   S writes what T reads in its halo (WAR)   -> T(c) -> S(b)
+//   S writes what T reads or writes (own)     -> T(b) -> S(b)
+#pragma once
+
+#include "engine/fields.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+enum class Schedule { graph, barrier };
+
+struct Stage {
+    std::string name;
+    FieldSet reads_own;
+    FieldSet reads_halo;
+    FieldSet writes;
+    std::function<void(std::size_t block)> run;
+};
+
+// halo[b]: sorted blocks holding neighbours of block b's particles, b included.
+using BlockHalos = std::vector<std::vector<std::uint32_t>>;
+
+struct NodeRun {
+    std::int64_t start_ns = 0, end_ns = 0; // since the step began
+    int thread = 0;
+};
+
+class StepGraph {
+public:
+    StepGraph();
+    ~StepGraph();
+    StepGraph(const StepGraph&) = delete;
+    StepGraph& operator=(const StepGraph&) = delete;
+
+    void build(std::vector<Stage> stages, const BlockHalos& halos);
+    // Runs every stage on every active block; records one NodeRun per node.
+    void run(Schedule schedule);
+
+    std::size_t stage_count() const { return stages_.size(); }
+    std::size_t block_count() const { return blocks_; }
+    const std::vector<Stage>& stages() const { return stages_; }
+    // Per stage, per block: the last run's timing.
+    const std::vector<std::vector<NodeRun>>& last_runs() const { return runs_; }
+    std::size_t edge_count() const { return edges_.size(); }
+    // steady_clock time (ns) at which the last run began; NodeRun times are relative to it.
+    std::int64_t last_start_ns() const { return step_start_ns_; }
+    // Nodes and edges as JSON text, for debugging the wiring.
+    std::string to_json() const;
+
+    // Per-block active flags: inactive blocks are skipped by every stage.
+    std::vector<char>& active() { return active_; }
+
+private:
+    struct Edge {
+        std::uint32_t from_stage, from_block, to_stage, to_block;
+    };
+    void run_node(std::size_t stage, std::size_t block);
+    void derive_edges(const BlockHalos& halos);
+
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    std::vector<Stage> stages_;
+    std::size_t blocks_ = 0;
+    std::vector<Edge> edges_;
+    std::vector<std::vector<NodeRun>> runs_;
+    std::vector<char> active_;
+    std::int64_t step_start_ns_ = 0;
+};
+
+} // namespace engine

@@ -1,0 +1,30 @@
+#include "engine/timers.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+namespace engine {
+
+StageTimers::StageTimers()
+    : origin_ns_(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                     std::chrono::steady_clock::now().time_since_epoch())
+                     .count()) {}
+
+void StageTimers::add(const std::string& stage, double busy_seconds) {
+    auto [it, inserted] = busy_.try_emplace(stage, 0.0);
+    if (inserted) order_.push_back(stage);
+    it->second += busy_seconds;
+}
+
+double StageTimers::busy(const std::string& stage) const {
+    auto it = busy_.find(stage);
+    return it == busy_.end() ? 0.0 : it->second;
+}
+
+double StageTimers::total_busy() const {
+    double t = 0;
+    for (const auto& [name, s] : busy_) t += s;
+    return t;
+}
+
+} // namespace engine

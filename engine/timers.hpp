@@ -1,0 +1,48 @@
+// Per-stage timing: busy seconds summed over node runs, and (optionally) the
+// node runs themselves for a Chrome trace-event file.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+struct TraceEvent {
+    std::string stage;
+    std::uint32_t block = 0;
+    std::uint64_t step = 0;
+    std::int64_t start_ns = 0, end_ns = 0; // since the run began
+    int thread = 0;
+};
+
+class StageTimers {
+public:
+    StageTimers();
+    // steady_clock nanoseconds at construction: trace times are relative to it.
+    std::int64_t origin_ns() const { return origin_ns_; }
+    // Busy time of a stage, in seconds summed over threads.
+    void add(const std::string& stage, double busy_seconds);
+    void add_step_wall(double seconds) { wall_ += seconds; }
+    void record(TraceEvent e) {
+        if (keep_events) events_.push_back(std::move(e));
+    }
+
+    const std::vector<std::string>& order() const { return order_; }
+    double busy(const std::string& stage) const;
+    double total_busy() const;
+    double wall() const { return wall_; }
+    const std::vector<TraceEvent>& events() const { return events_; }
+
+    bool keep_events = false;
+
+private:
+    std::vector<std::string> order_;
+    std::map<std::string, double> busy_;
+    double wall_ = 0;
+    std::int64_t origin_ns_ = 0;
+    std::vector<TraceEvent> events_;
+};
+
+} // namespace engine

@@ -1,0 +1,381 @@
+#include "io/snapshot.hpp"
+
+#include "io/atomic_file.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+namespace io {
+
+std::size_t SnapshotData::particle_count() const {
+    if (datasets.empty()) return 0;
+    const Dataset& first = datasets.front();
+    if (first.is_integer()) return first.ids.size();
+    return first.columns > 0 ? first.values.size() / static_cast<std::size_t>(first.columns) : 0;
+}
+
+void SnapshotData::add(std::string name, int columns, std::vector<double> values) {
+    datasets.push_back(Dataset{std::move(name), columns, std::move(values), {}});
+}
+
+void SnapshotData::add_ids(std::string name, std::vector<std::int64_t> ids) {
+    datasets.push_back(Dataset{std::move(name), 1, {}, std::move(ids)});
+}
+
+namespace {
+
+// ---- HDF5 plumbing -------------------------------------------------------
+
+// H5Ewalk2 callback. Walking downward the last entry is where the error was
+// first detected, which is the most useful part of the message.
+herr_t keep_innermost(unsigned, const H5E_error2_t* error, void* out) {
+    if (error->desc != nullptr) *static_cast<std::string*>(out) = error->desc;
+    return 0;
+}
+
+[[noreturn]] void hdf5_fail(const std::string& what) {
+    std::string reason;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, keep_innermost, &reason);
+    H5Eclear2(H5E_DEFAULT);
+    throw std::runtime_error(reason.empty() ? what : what + " (HDF5: " + reason + ")");
+}
+
+void check(herr_t status, const std::string& what) {
+    if (status < 0) hdf5_fail(what);
+}
+
+// Failures are reported by exceptions, so HDF5's own printing of its error
+// stack to stderr is switched off for the scope and restored afterwards.
+class QuietErrors {
+public:
+    QuietErrors() {
+        H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+    QuietErrors(const QuietErrors&) = delete;
+    QuietErrors& operator=(const QuietErrors&) = delete;
+
+private:
+    H5E_auto2_t func_ = nullptr;
+    void* data_ = nullptr;
+};
+
+// Owns one HDF5 identifier; a negative id (failed call) throws at once.
+class Handle {
+public:
+    using Closer = herr_t (*)(hid_t);
+    Handle(hid_t id, Closer closer, const std::string& what) : id_(id), closer_(closer) {
+        if (id_ < 0) hdf5_fail(what);
+    }
+    ~Handle() {
+        if (id_ >= 0) closer_(id_);
+    }
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+
+    hid_t get() const { return id_; }
+
+    // Closing a file is where buffered data reaches the disk, so its status
+    // matters and is checked, unlike in the destructor.
+    void close(const std::string& what) {
+        const hid_t id = std::exchange(id_, H5I_INVALID_HID);
+        check(closer_(id), what);
+    }
+
+private:
+    hid_t id_;
+    Closer closer_;
+};
+
+template <typename T>
+struct Hdf5Type;
+template <>
+struct Hdf5Type<double> {
+    static hid_t file() { return H5T_IEEE_F64LE; }
+    static hid_t memory() { return H5T_NATIVE_DOUBLE; }
+};
+template <>
+struct Hdf5Type<int> {
+    static hid_t file() { return H5T_STD_I32LE; }
+    static hid_t memory() { return H5T_NATIVE_INT; }
+};
+template <>
+struct Hdf5Type<std::int64_t> {
+    static hid_t file() { return H5T_STD_I64LE; }
+    static hid_t memory() { return H5T_NATIVE_INT64; }
+};
+
+// ---- writing ---------------------------------------------------------------
+
+Handle make_group(hid_t parent, const char* name) {
+    return Handle(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                  std::string("cannot create group ") + name);
+}
+
+// Numbers are n-element arrays, as SWIFT writes them (yt indexes several).
+template <typename T, std::size_t N>
+void write_attribute(hid_t object, const char* name, const std::array<T, N>& values) {
+    const std::string what = std::string("cannot write attribute ") + name;
+    const hsize_t n = N;
+    Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, what);
+    Handle attribute(
+        H5Acreate2(object, name, Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+        H5Aclose, what);
+    check(H5Awrite(attribute.get(), Hdf5Type<T>::memory(), values.data()), what);
+}
+
+template <typename T>
+void write_scalar_attribute(hid_t object, const char* name, T value) {
+    write_attribute(object, name, std::array<T, 1>{value});
+}
+
+// Strings are fixed-length, scalar and NULLPAD. yt calls .decode() on
+// Header/Code, which a one-element array lacks; and h5py drops the last
+// character of a NULLTERM string whose size equals its length.
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+    const std::string what = "cannot write attribute " + name;
+    const std::string bytes = value.empty() ? std::string(1, '\0') : value; // size 0 is invalid
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose, what);
+    check(H5Tset_size(type.get(), bytes.size()), what);
+    check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), what);
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose, what);
+    Handle attribute(
+        H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+        H5Aclose, what);
+    check(H5Awrite(attribute.get(), type.get(), bytes.data()), what);
+}
+
+void write_header(hid_t file, const SnapshotData& data, std::int64_t n) {
+    Handle header = make_group(file, "Header");
+    const hid_t g = header.get();
+    const std::array<std::int64_t, 7> counts{n, 0, 0, 0, 0, 0, 0};
+    write_string_attribute(g, "Code", "SWIFT"); // what yt's SWIFT frontend checks
+    write_string_attribute(g, "RunName", data.run_name);
+    write_attribute(g, "BoxSize", data.box_size);
+    write_scalar_attribute(g, "Dimension", data.dimension);
+    write_scalar_attribute(g, "Time", data.time);
+    write_attribute(g, "NumPart_ThisFile", counts);
+    write_attribute(g, "NumPart_Total", counts);
+    write_attribute(g, "NumPart_Total_HighWord", std::array<std::int64_t, 7>{});
+    write_attribute(g, "MassTable", std::array<double, 7>{});
+    write_scalar_attribute(g, "NumFilesPerSnapshot", 1);
+    write_scalar_attribute(g, "Redshift", 0.0);
+    write_scalar_attribute(g, "Scale-factor", 1.0);
+}
+
+void write_string_group(hid_t file, const char* name,
+                        const std::map<std::string, std::string>& entries) {
+    Handle group = make_group(file, name);
+    for (const auto& [key, value] : entries)
+        write_string_attribute(group.get(), key, value);
+}
+
+// The groups yt's SWIFT frontend reads besides Header; it assumes code units
+// of 1 cgs unit each.
+void write_metadata(hid_t file, const SnapshotData& data) {
+    write_string_group(file, "Code", {{"Code", "spmhd"}, {"Version", data.code_version}});
+    {
+        Handle units = make_group(file, "Units");
+        for (const char* name :
+             {"Unit mass in cgs (U_M)", "Unit length in cgs (U_L)", "Unit time in cgs (U_t)",
+              "Unit current in cgs (U_I)", "Unit temperature in cgs (U_T)"})
+            write_scalar_attribute(units.get(), name, 1.0);
+    }
+    write_scalar_attribute(make_group(file, "Policy").get(), "cosmological integration", 0);
+    write_scalar_attribute(make_group(file, "Cosmology").get(), "Cosmological run", 0);
+    write_string_group(file, "Parameters", data.parameters);
+    write_string_group(file, "HydroScheme", data.hydro_scheme);
+    make_group(file, "SubgridScheme");
+    const bool periodic = std::ranges::any_of(data.periodic, [](bool p) { return p; });
+    write_scalar_attribute(make_group(file, "RuntimePars").get(), "PeriodicBoundariesOn",
+                           periodic ? 1 : 0);
+}
+
+void write_dataset(hid_t group, const Dataset& dataset, hsize_t rows) {
+    const std::string what = "cannot write dataset PartType0/" + dataset.name;
+    const bool integer = dataset.is_integer();
+    const std::array<hsize_t, 2> dims{rows, static_cast<hsize_t>(dataset.columns)};
+    const int rank = dataset.columns == 1 ? 1 : 2;
+    Handle space(H5Screate_simple(rank, dims.data(), nullptr), H5Sclose, what);
+    const hid_t file_type = integer ? Hdf5Type<std::int64_t>::file() : Hdf5Type<double>::file();
+    Handle set(H5Dcreate2(group, dataset.name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                          H5P_DEFAULT, H5P_DEFAULT),
+               H5Dclose, what);
+    if (rows == 0) return; // nothing to write, and data() may be null
+    if (integer)
+        check(H5Dwrite(set.get(), Hdf5Type<std::int64_t>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                       dataset.ids.data()),
+              what);
+    else
+        check(H5Dwrite(set.get(), Hdf5Type<double>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                       dataset.values.data()),
+              what);
+}
+
+bool has_dataset(const SnapshotData& data, const std::string& name) {
+    return std::ranges::any_of(data.datasets, [&](const Dataset& d) { return d.name == name; });
+}
+
+// yt 4.1 reads the singular names older SWIFT versions wrote; hard links give
+// both names to one copy of the data.
+void link_singular_names(hid_t group, const SnapshotData& data) {
+    const std::pair<const char*, const char*> aliases[] = {{"SmoothingLength", "SmoothingLengths"},
+                                                           {"Density", "Densities"},
+                                                           {"InternalEnergy", "InternalEnergies"}};
+    for (const auto& [singular, plural] : aliases) {
+        if (!has_dataset(data, plural) || has_dataset(data, singular)) continue;
+        check(H5Lcreate_hard(group, plural, group, singular, H5P_DEFAULT, H5P_DEFAULT),
+              std::string("cannot link PartType0/") + singular + " to " + plural);
+    }
+}
+
+void write_particles(hid_t file, const SnapshotData& data, hsize_t rows) {
+    Handle group = make_group(file, "PartType0");
+    for (const Dataset& dataset : data.datasets)
+        write_dataset(group.get(), dataset, rows);
+    link_singular_names(group.get(), data);
+}
+
+void write_file(const std::string& file_name, const SnapshotData& data) {
+    Handle file(H5Fcreate(file_name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                "cannot create file");
+    const std::size_t n = data.particle_count();
+    write_header(file.get(), data, static_cast<std::int64_t>(n));
+    write_metadata(file.get(), data);
+    write_particles(file.get(), data, n);
+    file.close("cannot close (flush) file");
+}
+
+// Catches caller mistakes before any file is created.
+void validate(const SnapshotData& data) {
+    if (data.dimension < 1 || data.dimension > 3)
+        throw std::runtime_error("dimension must be 1, 2 or 3, not " +
+                                 std::to_string(data.dimension));
+    const std::size_t n = data.particle_count();
+    for (const Dataset& d : data.datasets) {
+        const std::string name = "dataset '" + d.name + "'";
+        if (d.name.empty()) throw std::runtime_error("a dataset has no name");
+        if (d.columns < 1) throw std::runtime_error(name + " has columns < 1");
+        if (d.is_integer() && (d.columns != 1 || !d.values.empty()))
+            throw std::runtime_error(name + ": integer datasets have one column and no values");
+        const std::size_t have = d.is_integer() ? d.ids.size() : d.values.size();
+        const std::size_t want = n * static_cast<std::size_t>(d.columns);
+        if (have != want)
+            throw std::runtime_error(name + " has " + std::to_string(have) + " values, expected " +
+                                     std::to_string(want) + " (" + std::to_string(n) +
+                                     " particles x " + std::to_string(d.columns) + ")");
+    }
+}
+
+void remove_quietly(const std::string& path) {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+}
+
+// ---- reading ---------------------------------------------------------------
+
+Handle open_for_reading(const std::string& path) {
+    return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open file");
+}
+
+H5T_class_t type_class(hid_t type_id, const std::string& what) {
+    Handle type(type_id, H5Tclose, what);
+    const H5T_class_t cls = H5Tget_class(type.get());
+    if (cls == H5T_NO_CLASS) hdf5_fail(what);
+    return cls;
+}
+
+std::size_t element_count(hid_t space_id, const std::string& what) {
+    Handle space(space_id, H5Sclose, what);
+    const hssize_t count = H5Sget_simple_extent_npoints(space.get());
+    if (count < 0) hdf5_fail(what);
+    return static_cast<std::size_t>(count);
+}
+
+// Reads PartType0/<name> whole, converted by HDF5 to T.
+template <typename T>
+std::vector<T> read_particle_field(const std::string& path, const std::string& name,
+                                   bool integer_only) {
+    QuietErrors quiet;
+    Handle file = open_for_reading(path);
+    Handle set(H5Dopen2(file.get(), ("PartType0/" + name).c_str(), H5P_DEFAULT), H5Dclose,
+               "cannot open dataset");
+    const H5T_class_t cls = type_class(H5Dget_type(set.get()), "cannot get type");
+    if (cls != H5T_INTEGER && (integer_only || cls != H5T_FLOAT))
+        throw std::runtime_error(integer_only ? "not an integer dataset" : "not a numeric dataset");
+    std::vector<T> values(element_count(H5Dget_space(set.get()), "cannot get size"));
+    if (!values.empty())
+        check(
+            H5Dread(set.get(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+            "cannot read");
+    return values;
+}
+
+template <typename T>
+std::vector<T> read_field_or_throw(const char* caller, const std::string& path,
+                                   const std::string& name, bool integer_only) {
+    try {
+        return read_particle_field<T>(path, name, integer_only);
+    } catch (const std::exception& e) {
+        throw std::runtime_error(std::string(caller) + ": " + path + ": dataset PartType0/" + name +
+                                 ": " + e.what());
+    }
+}
+
+double read_first_header_value(const std::string& path, const std::string& attribute) {
+    QuietErrors quiet;
+    Handle file = open_for_reading(path);
+    Handle attr(H5Aopen_by_name(file.get(), "Header", attribute.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                H5Aclose, "cannot open attribute");
+    const H5T_class_t cls = type_class(H5Aget_type(attr.get()), "cannot get type");
+    if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw std::runtime_error("not numeric");
+    std::vector<double> values(element_count(H5Aget_space(attr.get()), "cannot get size"));
+    if (values.empty()) throw std::runtime_error("attribute is empty");
+    check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, values.data()), "cannot read");
+    return values.front();
+}
+
+} // namespace
+
+void write_snapshot(const std::string& path, const SnapshotData& data) {
+    const std::string tmp = temporary_path_for(path);
+    try {
+        validate(data);
+        QuietErrors quiet;
+        write_file(tmp, data);
+    } catch (const std::exception& e) {
+        remove_quietly(tmp);
+        throw std::runtime_error("io::write_snapshot: " + path + ": " + e.what());
+    }
+    try {
+        commit_file(tmp, path);
+    } catch (...) {
+        remove_quietly(tmp);
+        throw;
+    }
+}
+
+std::vector<double> read_dataset(const std::string& path, const std::string& name) {
+    return read_field_or_throw<double>("io::read_dataset", path, name, false);
+}
+
+std::vector<std::int64_t> read_ids(const std::string& path, const std::string& name) {
+    return read_field_or_throw<std::int64_t>("io::read_ids", path, name, true);
+}
+
+double read_header_double(const std::string& path, const std::string& attribute) {
+    try {
+        return read_first_header_value(path, attribute);
+    } catch (const std::exception& e) {
+        throw std::runtime_error("io::read_header_double: " + path + ": Header attribute " +
+                                 attribute + ": " + e.what());
+    }
+}
+
+} // namespace io

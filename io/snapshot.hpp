@@ -1,0 +1,54 @@
+// HDF5 snapshots in the SWIFT layout, so that yt's SWIFT frontend opens them.
+//
+//   io::SnapshotData snap;
+//   snap.dimension = 3; snap.box_size = {1, 1, 1}; snap.time = 0.1;
+//   snap.add("Coordinates", 3, xyz);          // N x 3, row-major
+//   snap.add("Densities", 1, rho);
+//   io::write_snapshot("out/snapshot_0001.hdf5", snap);   // atomic
+//
+// The writer knows nothing about the engine: the run driver copies the
+// particle store into a SnapshotData.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace io {
+
+struct Dataset {
+    std::string name;
+    int columns = 1;                 // 1 for scalars, 3 for vectors
+    std::vector<double> values;      // row-major, size = rows * columns
+    std::vector<std::int64_t> ids;   // used instead of values for integer data
+    bool is_integer() const { return !ids.empty(); }
+};
+
+struct SnapshotData {
+    int dimension = 3;
+    std::array<double, 3> box_size{1, 1, 1};
+    std::array<bool, 3> periodic{false, false, false};
+    double time = 0;
+    std::string run_name = "spmhd";
+    std::string code_version;
+    std::map<std::string, std::string> parameters;  // resolved configuration
+    std::map<std::string, std::string> hydro_scheme; // kernel, hfact, switches
+    std::vector<Dataset> datasets;                   // PartType0 fields
+
+    std::size_t particle_count() const;
+    void add(std::string name, int columns, std::vector<double> values);
+    void add_ids(std::string name, std::vector<std::int64_t> ids);
+};
+
+// Writes atomically: a temporary file in the same folder, then rename.
+// Throws std::runtime_error naming the file on any HDF5 failure.
+void write_snapshot(const std::string& path, const SnapshotData& data);
+
+// Reading back, for restarts and tests.
+std::vector<double> read_dataset(const std::string& path, const std::string& name);
+std::vector<std::int64_t> read_ids(const std::string& path, const std::string& name);
+double read_header_double(const std::string& path, const std::string& attribute);
+
+} // namespace io

@@ -1,0 +1,20 @@
+# io/: snapshot round trips in C++, and a check that yt's SWIFT frontend opens
+# what we write. Added by tests/CMakeLists.txt.
+include(GoogleTest)
+
+add_executable(test_snapshot test_snapshot.cpp)
+target_link_libraries(test_snapshot PRIVATE spmhd_io GTest::gtest_main)
+gtest_discover_tests(test_snapshot)
+
+add_executable(make_test_snapshot make_test_snapshot.cpp)
+target_link_libraries(make_test_snapshot PRIVATE spmhd_io)
+
+# Writes 512 particles in the unit box, then asks Debian's yt to open them.
+# The script exits 77 (skipped) where yt is not installed.
+set(_yt_snapshot ${CMAKE_CURRENT_BINARY_DIR}/yt_test_snapshot.hdf5)
+add_test(NAME yt_opens_snapshot
+         COMMAND sh -c [["$0" "$1" 512 && /usr/bin/python3 "$2" "$1" 512 1.0]]
+                 $<TARGET_FILE:make_test_snapshot> ${_yt_snapshot}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/test_yt_open.py
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(yt_opens_snapshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

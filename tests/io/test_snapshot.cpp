@@ -1,0 +1,222 @@
+#include "io/atomic_file.hpp"
+#include "io/snapshot.hpp"
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A fresh, empty folder per test, removed afterwards.
+class SnapshotTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("spmhd_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    std::string file(const std::string& name) const { return (dir_ / name).string(); }
+    std::size_t entries() const {
+        return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {}));
+    }
+
+    fs::path dir_;
+};
+
+// Four particles in a 3D box, with every field the driver writes.
+io::SnapshotData small_snapshot() {
+    io::SnapshotData snap;
+    snap.box_size = {1.0, 2.0, 3.0};
+    snap.periodic = {true, false, false};
+    snap.time = 0.125;
+    snap.code_version = "test";
+    snap.parameters = {{"Hydro:gamma", "1.4"}};
+    snap.hydro_scheme = {{"Kernel function", "quintic"}};
+    snap.add("Coordinates", 3, {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.15, 0.25, 0.35});
+    snap.add("SmoothingLengths", 1, {0.11, 0.12, 0.13, 0.14});
+    snap.add("Densities", 1, {1.0, 2.0, 3.0, 4.0});
+    snap.add("InternalEnergies", 1, {2.5, 2.5, 2.5, 2.5});
+    snap.add_ids("ParticleIDs", {10, 20, 30, 40});
+    return snap;
+}
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
+}
+
+// Reads a fixed-length string attribute with the C API, as yt's h5py does.
+std::string read_string_attribute(const std::string& path, const char* group, const char* name) {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t a = H5Aopen_by_name(f, group, name, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t t = H5Aget_type(a);
+    const hid_t s = H5Aget_space(a);
+    std::string value(H5Tget_size(t), '\0');
+    const bool ok = H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) == 0 &&
+                    H5Sget_simple_extent_type(s) == H5S_SCALAR && H5Aread(a, t, value.data()) >= 0;
+    H5Sclose(s);
+    H5Tclose(t);
+    H5Aclose(a);
+    H5Fclose(f);
+    return ok ? value : "<unreadable>";
+}
+
+bool is_hard_link(const std::string& path, const char* name) {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    H5L_info_t info{};
+    const bool hard = H5Lget_info(f, name, &info, H5P_DEFAULT) >= 0 && info.type == H5L_TYPE_HARD;
+    H5Fclose(f);
+    return hard;
+}
+
+template <typename F>
+std::string error_of(F&& f) {
+    try {
+        f();
+    } catch (const std::runtime_error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+} // namespace
+
+TEST(SnapshotData, ParticleCount) {
+    io::SnapshotData snap;
+    EXPECT_EQ(snap.particle_count(), 0u);
+    snap.add("Coordinates", 3, std::vector<double>(15, 0.0));
+    EXPECT_EQ(snap.particle_count(), 5u);
+    io::SnapshotData ids_first;
+    ids_first.add_ids("ParticleIDs", {1, 2});
+    EXPECT_EQ(ids_first.particle_count(), 2u);
+}
+
+TEST_F(SnapshotTest, RoundTrip) {
+    const auto snap = small_snapshot();
+    const std::string path = file("snap.hdf5");
+    io::write_snapshot(path, snap);
+
+    EXPECT_EQ(io::read_dataset(path, "Coordinates"), snap.datasets[0].values);
+    EXPECT_EQ(io::read_dataset(path, "Densities"), snap.datasets[2].values);
+    EXPECT_EQ(io::read_ids(path, "ParticleIDs"), (std::vector<std::int64_t>{10, 20, 30, 40}));
+    EXPECT_DOUBLE_EQ(io::read_header_double(path, "Time"), 0.125);
+    EXPECT_DOUBLE_EQ(io::read_header_double(path, "BoxSize"), 1.0);
+    EXPECT_DOUBLE_EQ(io::read_header_double(path, "NumPart_Total"), 4.0);
+    EXPECT_DOUBLE_EQ(io::read_header_double(path, "Dimension"), 3.0);
+    EXPECT_EQ(entries(), 1u); // no temporary left beside it
+}
+
+TEST_F(SnapshotTest, StringsAreFixedLengthScalars) {
+    const std::string path = file("snap.hdf5");
+    io::write_snapshot(path, small_snapshot());
+    EXPECT_EQ(read_string_attribute(path, "Header", "Code"), "SWIFT");
+    EXPECT_EQ(read_string_attribute(path, "Code", "Code"), "spmhd");
+    EXPECT_EQ(read_string_attribute(path, "Code", "Version"), "test");
+    EXPECT_EQ(read_string_attribute(path, "Parameters", "Hydro:gamma"), "1.4");
+    EXPECT_EQ(read_string_attribute(path, "HydroScheme", "Kernel function"), "quintic");
+    EXPECT_DOUBLE_EQ(io::read_header_double(path, "Scale-factor"), 1.0);
+}
+
+TEST_F(SnapshotTest, SingularNamesAreHardLinks) {
+    const std::string path = file("snap.hdf5");
+    io::write_snapshot(path, small_snapshot());
+    for (const auto& [singular, plural] :
+         {std::pair{"SmoothingLength", "SmoothingLengths"}, std::pair{"Density", "Densities"},
+          std::pair{"InternalEnergy", "InternalEnergies"}}) {
+        EXPECT_TRUE(is_hard_link(path, (std::string("PartType0/") + singular).c_str()));
+        EXPECT_EQ(io::read_dataset(path, singular), io::read_dataset(path, plural)) << singular;
+    }
+}
+
+TEST_F(SnapshotTest, NoLinkWithoutPluralDataset) {
+    io::SnapshotData snap;
+    snap.add("Coordinates", 3, {0, 0, 0});
+    const std::string path = file("snap.hdf5");
+    io::write_snapshot(path, snap);
+    EXPECT_THROW(io::read_dataset(path, "Density"), std::runtime_error);
+}
+
+TEST_F(SnapshotTest, MismatchedSizeThrowsAndLeavesNoFile) {
+    auto snap = small_snapshot();
+    snap.add("Pressures", 1, {1.0, 2.0, 3.0}); // one short
+    const std::string path = file("snap.hdf5");
+    const std::string message = error_of([&] { io::write_snapshot(path, snap); });
+    EXPECT_NE(message.find("Pressures"), std::string::npos) << message;
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_FALSE(fs::exists(path));
+    EXPECT_EQ(entries(), 0u);
+}
+
+TEST_F(SnapshotTest, HdfFailureThrowsAndLeavesNoFile) {
+    auto snap = small_snapshot();
+    snap.add("Densities", 1, {1.0, 2.0, 3.0, 4.0}); // duplicate name: H5Dcreate fails
+    const std::string path = file("snap.hdf5");
+    const std::string message = error_of([&] { io::write_snapshot(path, snap); });
+    EXPECT_NE(message.find("PartType0/Densities"), std::string::npos) << message;
+    EXPECT_EQ(entries(), 0u);
+}
+
+TEST_F(SnapshotTest, MissingFolderThrowsNamingFile) {
+    const std::string path = file("no/such/folder/snap.hdf5");
+    const std::string message = error_of([&] { io::write_snapshot(path, small_snapshot()); });
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+}
+
+TEST_F(SnapshotTest, OverwritesExistingSnapshot) {
+    const std::string path = file("snap.hdf5");
+    io::write_snapshot(path, small_snapshot());
+    auto later = small_snapshot();
+    later.time = 0.5;
+    io::write_snapshot(path, later);
+    EXPECT_DOUBLE_EQ(io::read_header_double(path, "Time"), 0.5);
+    EXPECT_EQ(entries(), 1u);
+}
+
+TEST_F(SnapshotTest, ReadErrorsNameFileAndDataset) {
+    const std::string path = file("snap.hdf5");
+    io::write_snapshot(path, small_snapshot());
+    std::string message = error_of([&] { io::read_dataset(path, "Nope"); });
+    EXPECT_NE(message.find("PartType0/Nope"), std::string::npos) << message;
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    message = error_of([&] { io::read_ids(path, "Densities"); });
+    EXPECT_NE(message.find("Densities"), std::string::npos) << message;
+    message = error_of([&] { io::read_header_double(path, "Code"); });
+    EXPECT_NE(message.find("Code"), std::string::npos) << message;
+    message = error_of([&] { io::read_dataset(file("absent.hdf5"), "Densities"); });
+    EXPECT_NE(message.find("absent.hdf5"), std::string::npos) << message;
+}
+
+TEST_F(SnapshotTest, WriteTextAtomicReplaces) {
+    const std::string path = file("summary.json");
+    io::write_text_atomic(path, "first, and longer\n");
+    EXPECT_EQ(read_text(path), "first, and longer\n");
+    io::write_text_atomic(path, "second\n");
+    EXPECT_EQ(read_text(path), "second\n");
+    EXPECT_EQ(entries(), 1u);
+}
+
+TEST_F(SnapshotTest, WriteTextAtomicThrowsNamingPath) {
+    const std::string path = file("missing/summary.json");
+    const std::string message = error_of([&] { io::write_text_atomic(path, "x"); });
+    EXPECT_NE(message.find("missing/summary.json"), std::string::npos) << message;
+}
+
+TEST(AtomicFile, TemporaryPathIsInSameFolder) {
+    const std::string tmp = io::temporary_path_for("/a/b/c.hdf5");
+    EXPECT_EQ(fs::path(tmp).parent_path(), fs::path("/a/b"));
+    EXPECT_NE(tmp, "/a/b/c.hdf5");
+}
