@@ -34,6 +34,17 @@ public:
         allocated_.set(f);
     }
 
+    // Frees a field the scene does not use (e.g. u handed to an isothermal scene).
+    void release(Field f) {
+        columns_[index(f)].clear();
+        columns_[index(f)].shrink_to_fit();
+        FieldSet kept;
+        allocated_.for_each([&](Field g) {
+            if (g != f) kept.set(g);
+        });
+        allocated_ = kept;
+    }
+
     std::size_t size() const { return n_; }
     bool has(Field f) const { return allocated_.has(f); }
     FieldSet allocated() const { return allocated_; }

@@ -71,6 +71,8 @@ void Simulation<Dim>::allocate_fields() {
             p_.allocate(f);
     else if (scene_.conductivity)
         throw std::invalid_argument("conductivity needs an adiabatic equation of state");
+    else
+        p_.release(Field::internal_energy); // isothermal: no energy equation
     if (scene_.conductivity) p_.allocate(Field::alpha_cond);
 }
 

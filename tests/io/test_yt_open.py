@@ -26,7 +26,10 @@ def main():
     if len(sys.argv) != 4:
         print(__doc__, file=sys.stderr)
         sys.exit(2)
-    path, expected_n, box = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+    path, expected_n = sys.argv[1], int(sys.argv[2])
+    # BOXSIZE: one length for a cube, or Lx,Ly,Lz.
+    box = [float(b) for b in sys.argv[3].split(",")]
+    box = box * 3 if len(box) == 1 else box
 
     try:
         import numpy as np
@@ -41,8 +44,8 @@ def main():
         fail(f"yt opened {path} as {type(ds).__name__}, not SwiftDataset")
 
     width = ds.domain_width.to("code_length").d
-    if not np.allclose(width, [box] * 3, rtol=1e-12):
-        fail(f"domain_width is {width}, expected {box} on all three axes")
+    if not np.allclose(width, box, rtol=1e-12):
+        fail(f"domain_width is {width}, expected {box}")
 
     # yt builds its particle index (which reads SmoothingLength) lazily here.
     ad = step("building the particle index (ds.all_data())", ds.all_data)
@@ -55,7 +58,7 @@ def main():
 
     # An SPH-interpolated slice exercises smoothing lengths and periodicity.
     def sph_slice():
-        frb = ds.slice(2, 0.5 * box).to_frb(ds.domain_width[0], 16)
+        frb = ds.slice(2, 0.5 * box[2]).to_frb(ds.domain_width[0], 16, height=ds.domain_width[1])
         return frb[("gas", "density")].d
 
     image = step("an SPH slice of ('gas', 'density')", sph_slice)
