@@ -67,14 +67,19 @@ inline constexpr std::array<FieldInfo, static_cast<std::size_t>(Field::count)> f
     {"vsig_max", Shape::scalar},
 }};
 
-constexpr std::string_view field_name(Field f) { return field_info[static_cast<std::size_t>(f)].name; }
+constexpr std::string_view field_name(Field f) {
+    return field_info[static_cast<std::size_t>(f)].name;
+}
 
 template <int Dim>
 constexpr int component_count(Field f) {
     switch (field_info[static_cast<std::size_t>(f)].shape) {
-    case Shape::scalar: return 1;
-    case Shape::vector: return Dim;
-    case Shape::curl: return Dim == 1 ? 0 : Dim == 2 ? 1 : 3;
+    case Shape::scalar:
+        return 1;
+    case Shape::vector:
+        return Dim;
+    case Shape::curl:
+        return Dim == 1 ? 0 : Dim == 2 ? 1 : 3;
     }
     return 1;
 }
@@ -83,7 +88,8 @@ class FieldSet {
 public:
     FieldSet() = default;
     FieldSet(std::initializer_list<Field> fields) {
-        for (Field f : fields) set(f);
+        for (Field f : fields)
+            set(f);
     }
     void set(Field f) { bits_.set(static_cast<std::size_t>(f)); }
     bool has(Field f) const { return bits_.test(static_cast<std::size_t>(f)); }

@@ -24,8 +24,9 @@ struct SoaCloud {
 };
 
 template <int Dim>
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, SoaCloud<Dim>>,
-                                                 SoaCloud<Dim>, Dim, std::uint32_t>;
+using Tree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, SoaCloud<Dim>>,
+                                        SoaCloud<Dim>, Dim, std::uint32_t>;
 
 template <int Dim>
 void check_box(const Box<Dim>& box, const double* radius, std::size_t n) {
@@ -44,13 +45,16 @@ NeighbourLists symmetrise(std::vector<std::vector<std::uint32_t>>& directed) {
     const std::size_t n = directed.size();
     std::vector<std::uint64_t> tcount(n + 1, 0);
     for (std::size_t i = 0; i < n; ++i)
-        for (auto j : directed[i]) ++tcount[j + 1];
-    for (std::size_t i = 0; i < n; ++i) tcount[i + 1] += tcount[i];
+        for (auto j : directed[i])
+            ++tcount[j + 1];
+    for (std::size_t i = 0; i < n; ++i)
+        tcount[i + 1] += tcount[i];
     std::vector<std::uint32_t> transpose(tcount[n]);
     {
         std::vector<std::uint64_t> fill(tcount.begin(), tcount.end() - 1);
         for (std::size_t i = 0; i < n; ++i) // i ascending: each transposed list is sorted
-            for (auto j : directed[i]) transpose[fill[j]++] = static_cast<std::uint32_t>(i);
+            for (auto j : directed[i])
+                transpose[fill[j]++] = static_cast<std::uint32_t>(i);
     }
     std::vector<std::vector<std::uint32_t>> merged(n);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
@@ -64,11 +68,12 @@ NeighbourLists symmetrise(std::vector<std::vector<std::uint32_t>>& directed) {
     });
     NeighbourLists lists;
     lists.offset.assign(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) lists.offset[i + 1] = lists.offset[i] + merged[i].size();
+    for (std::size_t i = 0; i < n; ++i)
+        lists.offset[i + 1] = lists.offset[i] + merged[i].size();
     lists.index.resize(lists.offset[n]);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        std::copy(merged[i].begin(), merged[i].end(), lists.index.begin() +
-                                                          static_cast<long>(lists.offset[i]));
+        std::copy(merged[i].begin(), merged[i].end(),
+                  lists.index.begin() + static_cast<long>(lists.offset[i]));
     });
     return lists;
 }
@@ -114,11 +119,13 @@ NeighbourLists NeighbourSearch<Dim>::build(const std::array<const double*, Dim>&
         const nanoflann::SearchParams params(32, 0.0f, false);
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
             double p[Dim];
-            for (int d = 0; d < Dim; ++d) p[d] = x[d][i];
+            for (int d = 0; d < Dim; ++d)
+                p[d] = x[d][i];
             auto& out = directed[i];
             for_each_image<Dim>(box_, p, radius[i], [&](const std::array<double, Dim>& s) {
                 double q[Dim];
-                for (int d = 0; d < Dim; ++d) q[d] = p[d] + s[d];
+                for (int d = 0; d < Dim; ++d)
+                    q[d] = p[d] + s[d];
                 matches.clear();
                 tree.radiusSearch(q, radius[i] * radius[i], matches, params);
                 for (const auto& mt : matches)
@@ -158,11 +165,14 @@ NeighbourLists brute_force_neighbours(const Box<Dim>& box, const std::array<cons
 template class NeighbourSearch<1>;
 template class NeighbourSearch<2>;
 template class NeighbourSearch<3>;
-template NeighbourLists brute_force_neighbours<1>(const Box<1>&, const std::array<const double*, 1>&,
+template NeighbourLists brute_force_neighbours<1>(const Box<1>&,
+                                                  const std::array<const double*, 1>&,
                                                   const double*, std::size_t);
-template NeighbourLists brute_force_neighbours<2>(const Box<2>&, const std::array<const double*, 2>&,
+template NeighbourLists brute_force_neighbours<2>(const Box<2>&,
+                                                  const std::array<const double*, 2>&,
                                                   const double*, std::size_t);
-template NeighbourLists brute_force_neighbours<3>(const Box<3>&, const std::array<const double*, 3>&,
+template NeighbourLists brute_force_neighbours<3>(const Box<3>&,
+                                                  const std::array<const double*, 3>&,
                                                   const double*, std::size_t);
 
 } // namespace engine

@@ -24,7 +24,8 @@ struct Box {
     double length(int d) const { return hi[d] - lo[d]; }
     std::array<double, Dim> periods() const {
         std::array<double, Dim> p{};
-        for (int d = 0; d < Dim; ++d) p[d] = periodic[d] ? length(d) : 0.0;
+        for (int d = 0; d < Dim; ++d)
+            p[d] = periodic[d] ? length(d) : 0.0;
         return p;
     }
 };

@@ -24,13 +24,15 @@ public:
     void resize(std::size_t n, FieldSet fields) {
         n_ = n;
         ids_.assign(n, 0);
-        for (std::size_t i = 0; i < n; ++i) ids_[i] = static_cast<std::int64_t>(i);
+        for (std::size_t i = 0; i < n; ++i)
+            ids_[i] = static_cast<std::int64_t>(i);
         fields.for_each([&](Field f) { allocate(f); });
     }
     void allocate(Field f) {
         auto& cols = columns_[index(f)];
         if (!cols.empty()) return;
-        cols.assign(static_cast<std::size_t>(component_count<Dim>(f)), std::vector<double>(n_, 0.0));
+        cols.assign(static_cast<std::size_t>(component_count<Dim>(f)),
+                    std::vector<double>(n_, 0.0));
         allocated_.set(f);
     }
 
@@ -54,9 +56,7 @@ public:
         return const_cast<Particles*>(this)->checked(f, c).data();
     }
     // nullptr when the field is not allocated (optional inputs of a stage).
-    const double* col_or_null(Field f, int c = 0) const {
-        return has(f) ? col(f, c) : nullptr;
-    }
+    const double* col_or_null(Field f, int c = 0) const { return has(f) ? col(f, c) : nullptr; }
     std::vector<std::int64_t>& ids() { return ids_; }
     const std::vector<std::int64_t>& ids() const { return ids_; }
 
@@ -65,11 +65,13 @@ public:
         std::vector<double> tmp(n_);
         for (auto& cols : columns_)
             for (auto& c : cols) {
-                for (std::size_t i = 0; i < n_; ++i) tmp[i] = c[order[i]];
+                for (std::size_t i = 0; i < n_; ++i)
+                    tmp[i] = c[order[i]];
                 c.swap(tmp);
             }
         std::vector<std::int64_t> idtmp(n_);
-        for (std::size_t i = 0; i < n_; ++i) idtmp[i] = ids_[order[i]];
+        for (std::size_t i = 0; i < n_; ++i)
+            idtmp[i] = ids_[order[i]];
         ids_.swap(idtmp);
     }
 

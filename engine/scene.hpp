@@ -43,8 +43,8 @@ struct NumericsConfig {
     double h_tolerance = 1e-4;
     double courant = 0.3;
     double force_factor = 0.25;
-    double beta = 2.0;       // quadratic viscosity term
-    double skin = 0.15;      // neighbour search radius = R h (1 + skin)
+    double beta = 2.0;          // quadratic viscosity term
+    double skin = 0.15;         // neighbour search radius = R h (1 + skin)
     std::size_t block_size = 0; // 0: chosen from N, never from the thread count
 };
 

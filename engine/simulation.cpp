@@ -9,11 +9,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
-#include <type_traits>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
+#include <type_traits>
 
 namespace engine {
 namespace {
@@ -29,7 +29,8 @@ std::uint64_t morton_key(const std::array<std::uint32_t, Dim>& c) {
     constexpr int bits = Dim == 1 ? 63 : Dim == 2 ? 31 : 21;
     std::uint64_t key = 0;
     for (int b = bits - 1; b >= 0; --b)
-        for (int d = 0; d < Dim; ++d) key = (key << 1) | ((c[d] >> b) & 1u);
+        for (int d = 0; d < Dim; ++d)
+            key = (key << 1) | ((c[d] >> b) & 1u);
     return key;
 }
 
@@ -52,8 +53,8 @@ Simulation<Dim>::Simulation(Scene<Dim> scene, Particles<Dim> initial)
                                         std::string(field_name(f)) + "'");
     if (scene_.adiabatic() && !p_.has(Field::internal_energy))
         throw std::invalid_argument("an adiabatic scene needs initial internal energies");
-    block_size_ = scene_.numerics.block_size ? scene_.numerics.block_size
-                                             : default_block_size(p_.size());
+    block_size_ =
+        scene_.numerics.block_size ? scene_.numerics.block_size : default_block_size(p_.size());
     allocate_fields();
 }
 
@@ -96,7 +97,8 @@ void Simulation<Dim>::rebuild_neighbours() {
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         std::array<std::uint32_t, Dim> c;
         for (int d = 0; d < Dim; ++d) {
-            const double s = std::clamp((p_.col(Field::position, d)[i] - lo[d]) / span[d], 0.0, 1.0);
+            const double s =
+                std::clamp((p_.col(Field::position, d)[i] - lo[d]) / span[d], 0.0, 1.0);
             c[d] = static_cast<std::uint32_t>(s * scale);
         }
         key[i] = Dim == 1 ? c[0] : morton_key<Dim>(c);
@@ -112,7 +114,8 @@ void Simulation<Dim>::rebuild_neighbours() {
     const double R = physics::kernel_radius(scene_.numerics.kernel);
     search_radius_.resize(n);
     const double* h = p_.col(Field::smoothing_length);
-    for (std::size_t i = 0; i < n; ++i) search_radius_[i] = R * h[i] * (1.0 + scene_.numerics.skin);
+    for (std::size_t i = 0; i < n; ++i)
+        search_radius_[i] = R * h[i] * (1.0 + scene_.numerics.skin);
     std::array<const double*, Dim> x;
     for (int d = 0; d < Dim; ++d) {
         x[d] = p_.col(Field::position, d);
@@ -127,7 +130,8 @@ void Simulation<Dim>::rebuild_neighbours() {
         std::vector<char> mark(nb, 0);
         mark[b] = 1;
         for (std::size_t i = block_begin(b); i < block_end(b); ++i)
-            for (auto j : lists_.of(i)) mark[j / block_size_] = 1;
+            for (auto j : lists_.of(i))
+                mark[j / block_size_] = 1;
         for (std::size_t c = 0; c < nb; ++c)
             if (mark[c]) halos[b].push_back(static_cast<std::uint32_t>(c));
     });
@@ -140,7 +144,7 @@ void Simulation<Dim>::rebuild_neighbours() {
     failure_field_.assign(graph_.stage_count(), std::vector<Field>(nb, Field::position));
     dmax_ = 0;
     ++stats_.rebuilds;
-    timers_.add("neighbours", seconds_since(t0) * tbb::this_task_arena::max_concurrency());
+    timers_.add("neighbours", seconds_since(t0) * active_threads());
 }
 
 template <int Dim>
@@ -185,9 +189,9 @@ std::vector<Stage> Simulation<Dim>::make_stages() {
     FieldSet dens_own{F::position, F::mass, F::smoothing_length};
     if (adiabatic) dens_own.set(F::internal_energy_pred);
     const FieldSet kinematics{F::position, F::velocity_pred, F::mass};
-    FieldSet force_halo{F::position, F::velocity_pred, F::mass,        F::smoothing_length,
-                        F::density,  F::omega,         F::pressure,    F::sound_speed,
-                        F::alpha_visc};
+    FieldSet force_halo{F::position,         F::velocity_pred, F::mass,
+                        F::smoothing_length, F::density,       F::omega,
+                        F::pressure,         F::sound_speed,   F::alpha_visc};
     if (conduction) {
         force_halo.set(F::alpha_cond);
         force_halo.set(F::internal_energy_pred);
@@ -208,23 +212,31 @@ std::vector<Stage> Simulation<Dim>::make_stages() {
     std::visit(
         [&](auto kernel) {
             using K = decltype(kernel);
-            st.push_back({"density", dens_own, {F::position, F::mass},
+            st.push_back({"density",
+                          dens_own,
+                          {F::position, F::mass},
                           {F::smoothing_length, F::density, F::omega, F::pressure, F::sound_speed},
                           [this](std::size_t b) { density_block<K>(b); }});
-            st.push_back({"gradients", kinematics | FieldSet{F::smoothing_length, F::density, F::omega},
-                          kinematics, {F::div_v, F::curl_v},
+            st.push_back({"gradients",
+                          kinematics | FieldSet{F::smoothing_length, F::density, F::omega},
+                          kinematics,
+                          {F::div_v, F::curl_v},
                           [this](std::size_t b) { gradients_block<K>(b); }});
-            st.push_back({"switches", {F::div_v, F::curl_v, F::sound_speed, F::smoothing_length},
-                          {}, switch_writes, [this](std::size_t b) { switches_block(b); }});
+            st.push_back({"switches",
+                          {F::div_v, F::curl_v, F::sound_speed, F::smoothing_length},
+                          {},
+                          switch_writes,
+                          [this](std::size_t b) { switches_block(b); }});
             st.push_back({"forces", force_halo, force_halo, force_writes,
                           [this](std::size_t b) { forces_block<K>(b); }});
         },
         scene_.numerics.kernel);
-    st.push_back({"integrate", kick_own, {}, kick_writes,
-                  [this](std::size_t b) { integrate_block(b); }});
+    st.push_back(
+        {"integrate", kick_own, {}, kick_writes, [this](std::size_t b) { integrate_block(b); }});
     FieldSet diag_own{F::velocity, F::mass};
     if (adiabatic) diag_own.set(F::internal_energy);
-    st.push_back({"diagnostics", diag_own, {}, {}, [this](std::size_t b) { diagnostics_block(b); }});
+    st.push_back(
+        {"diagnostics", diag_own, {}, {}, [this](std::size_t b) { diagnostics_block(b); }});
 
     // Every stage checks what it wrote, so a NaN names the stage that made it.
     for (std::size_t s = 0; s < st.size(); ++s)
@@ -262,7 +274,8 @@ template <class K>
 void Simulation<Dim>::density_block(std::size_t b) {
     using F = Field;
     physics::DensityInputs<Dim> in;
-    for (int d = 0; d < Dim; ++d) in.x[d] = p_.col(F::position, d);
+    for (int d = 0; d < Dim; ++d)
+        in.x[d] = p_.col(F::position, d);
     in.m = p_.col(F::mass);
     in.wrap = physics::PeriodicWrap<Dim>(scene_.box.periods());
     physics::DensityParams prm;
@@ -315,14 +328,16 @@ void Simulation<Dim>::gradients_block(std::size_t b) {
     double* divv = p_.col(Field::div_v);
     constexpr int ncurl = component_count<Dim>(Field::curl_v);
     std::array<double*, 3> curl{};
-    for (int c = 0; c < ncurl; ++c) curl[c] = p_.col(Field::curl_v, c);
+    for (int c = 0; c < ncurl; ++c)
+        curl[c] = p_.col(Field::curl_v, c);
     for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
         const auto nb = lists_.of(i);
         const auto g = physics::velocity_gradient<Dim, K>(i, nb.data(), nb.size(), in);
         divv[i] = g.div_v;
         if constexpr (Dim == 2) curl[0][i] = g.curl_v[2];
         if constexpr (Dim == 3)
-            for (int c = 0; c < 3; ++c) curl[c][i] = g.curl_v[c];
+            for (int c = 0; c < 3; ++c)
+                curl[c][i] = g.curl_v[c];
     }
 }
 
@@ -331,11 +346,13 @@ void Simulation<Dim>::switches_block(std::size_t b) {
     // Constant switches for now; evolved switches add their rules here.
     double* alpha = p_.col(Field::alpha_visc);
     const double a0 = scene_.viscosity ? std::get<ViscosityConst>(*scene_.viscosity).alpha : 0.0;
-    for (std::size_t i = block_begin(b); i < block_end(b); ++i) alpha[i] = a0;
+    for (std::size_t i = block_begin(b); i < block_end(b); ++i)
+        alpha[i] = a0;
     if (scene_.conductivity) {
         double* au = p_.col(Field::alpha_cond);
         const double au0 = std::get<ConductivityConst>(*scene_.conductivity).alpha_u;
-        for (std::size_t i = block_begin(b); i < block_end(b); ++i) au[i] = au0;
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i)
+            au[i] = au0;
     }
 }
 
@@ -344,25 +361,30 @@ template <class K>
 void Simulation<Dim>::forces_block(std::size_t b) {
     const auto in = hydro_inputs();
     std::array<double*, Dim> a;
-    for (int d = 0; d < Dim; ++d) a[d] = p_.col(Field::acceleration, d);
+    for (int d = 0; d < Dim; ++d)
+        a[d] = p_.col(Field::acceleration, d);
     double* dudt = p_.has(Field::dudt) ? p_.col(Field::dudt) : nullptr;
     double* vsig = p_.col(Field::vsig_max);
     auto loop = [&](auto adiabatic, auto conduction) {
         for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
             const auto nb = lists_.of(i);
-            const auto f = physics::hydro_force<Dim, K, decltype(adiabatic)::value,
-                                                decltype(conduction)::value>(i, nb.data(),
-                                                                             nb.size(), in);
-            for (int d = 0; d < Dim; ++d) a[d][i] = f.a[d];
+            const auto f =
+                physics::hydro_force<Dim, K, decltype(adiabatic)::value,
+                                     decltype(conduction)::value>(i, nb.data(), nb.size(), in);
+            for (int d = 0; d < Dim; ++d)
+                a[d][i] = f.a[d];
             if constexpr (decltype(adiabatic)::value) dudt[i] = f.dudt;
             vsig[i] = f.vsig_max;
         }
     };
     using T = std::true_type;
     using Fa = std::false_type;
-    if (!scene_.adiabatic()) loop(Fa{}, Fa{});
-    else if (scene_.conductivity) loop(T{}, T{});
-    else loop(T{}, Fa{});
+    if (!scene_.adiabatic())
+        loop(Fa{}, Fa{});
+    else if (scene_.conductivity)
+        loop(T{}, T{});
+    else
+        loop(T{}, Fa{});
 }
 
 template <int Dim>
@@ -385,7 +407,8 @@ void Simulation<Dim>::integrate_block(std::size_t b) {
         const double* uh = p_.col(F::internal_energy_half);
         const double* dudt = p_.col(F::dudt);
         double* u = p_.col(F::internal_energy);
-        for (std::size_t i = block_begin(b); i < block_end(b); ++i) u[i] = uh[i] + half * dudt[i];
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i)
+            u[i] = uh[i] + half * dudt[i];
     }
     // Courant and force conditions (DESIGN section 4).
     double dt = std::numeric_limits<double>::infinity();
@@ -444,8 +467,8 @@ void Simulation<Dim>::check_errors() {
                 const auto i = static_cast<std::size_t>(failure_[s][b]);
                 std::ostringstream os;
                 os << "non-finite " << field_name(failure_field_[s][b]) << " in stage '"
-                   << graph_.stages()[s].name << "' for particle id " << p_.ids()[i]
-                   << " at step " << steps_ << " (t = " << time_ << ")";
+                   << graph_.stages()[s].name << "' for particle id " << p_.ids()[i] << " at step "
+                   << steps_ << " (t = " << time_ << ")";
                 throw NumericalError(os.str());
             }
 }
@@ -495,7 +518,8 @@ void Simulation<Dim>::reduce_blocks() {
     for (std::size_t b = 0; b < block_sums_.size(); ++b) {
         total.kinetic += block_sums_[b].kinetic;
         total.thermal += block_sums_[b].thermal;
-        for (int d = 0; d < Dim; ++d) total.momentum[d] += block_sums_[b].momentum[d];
+        for (int d = 0; d < Dim; ++d)
+            total.momentum[d] += block_sums_[b].momentum[d];
         dt = std::min(dt, block_dt_[b]);
         stats_.density_evaluations += block_density_evals_[b];
     }
@@ -540,8 +564,10 @@ void Simulation<Dim>::drift(double dt) {
                 vh[i] = v[i] + half * a[i];
                 double xn = x[i] + dt * vh[i];
                 if (box.periodic[d]) {
-                    if (xn >= box.hi[d]) xn -= L;
-                    else if (xn < box.lo[d]) xn += L;
+                    if (xn >= box.hi[d])
+                        xn -= L;
+                    else if (xn < box.lo[d])
+                        xn += L;
                 }
                 x[i] = xn;
                 vp[i] = vh[i] + half * a[i];
@@ -558,7 +584,7 @@ void Simulation<Dim>::drift(double dt) {
             }
         }
     });
-    timers_.add("drift", seconds_since(t0) * tbb::this_task_arena::max_concurrency());
+    timers_.add("drift", seconds_since(t0) * active_threads());
 }
 
 template <int Dim>

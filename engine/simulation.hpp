@@ -96,7 +96,9 @@ private:
     void diagnostics_block(std::size_t b);
     physics::HydroInputs<Dim> hydro_inputs() const;
     std::size_t block_begin(std::size_t b) const { return b * block_size_; }
-    std::size_t block_end(std::size_t b) const { return std::min(p_.size(), (b + 1) * block_size_); }
+    std::size_t block_end(std::size_t b) const {
+        return std::min(p_.size(), (b + 1) * block_size_);
+    }
 
     Scene<Dim> scene_;
     Particles<Dim> p_;

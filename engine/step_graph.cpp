@@ -32,13 +32,14 @@ void StepGraph::derive_edges(const BlockHalos& halos) {
         const Stage& S = stages_[s];
         for (std::uint32_t t = 0; t < s; ++t) {
             const Stage& T = stages_[t];
-            const bool own = S.reads_own.intersects(T.writes) ||
-                             S.writes.intersects(T.reads_own | T.writes);
-            const bool halo = S.reads_halo.intersects(T.writes) ||
-                              S.writes.intersects(T.reads_halo);
+            const bool own =
+                S.reads_own.intersects(T.writes) || S.writes.intersects(T.reads_own | T.writes);
+            const bool halo =
+                S.reads_halo.intersects(T.writes) || S.writes.intersects(T.reads_halo);
             for (std::uint32_t b = 0; b < blocks_; ++b) {
                 if (halo) {
-                    for (auto c : halos[b]) edges_.push_back({t, c, s, b});
+                    for (auto c : halos[b])
+                        edges_.push_back({t, c, s, b});
                 } else if (own) {
                     edges_.push_back({t, b, s, b});
                 }
@@ -61,8 +62,9 @@ void StepGraph::build(std::vector<Stage> stages, const BlockHalos& halos) {
     impl_->nodes.reserve(stages_.size() * blocks_);
     for (std::size_t s = 0; s < stages_.size(); ++s)
         for (std::size_t b = 0; b < blocks_; ++b)
-            impl_->nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-                g, [this, s, b](const tbb::flow::continue_msg&) { run_node(s, b); }));
+            impl_->nodes.push_back(
+                std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
+                    g, [this, s, b](const tbb::flow::continue_msg&) { run_node(s, b); }));
     std::vector<char> has_pred(impl_->nodes.size(), 0);
     for (const Edge& e : edges_) {
         auto& from = *impl_->nodes[e.from_stage * blocks_ + e.from_block];
@@ -91,7 +93,8 @@ void StepGraph::run(Schedule schedule) {
     }
     for (std::size_t s = 0; s < stages_.size(); ++s)
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_, 1), [&](const auto& r) {
-            for (std::size_t b = r.begin(); b != r.end(); ++b) run_node(s, b);
+            for (std::size_t b = r.begin(); b != r.end(); ++b)
+                run_node(s, b);
         });
 }
 

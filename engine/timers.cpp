@@ -23,8 +23,21 @@ double StageTimers::busy(const std::string& stage) const {
 
 double StageTimers::total_busy() const {
     double t = 0;
-    for (const auto& [name, s] : busy_) t += s;
+    for (const auto& [name, s] : busy_)
+        t += s;
     return t;
 }
 
+} // namespace engine
+
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+namespace engine {
+int active_threads() {
+    const auto limit =
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    return static_cast<int>(std::min<std::size_t>(
+        limit, static_cast<std::size_t>(tbb::this_task_arena::max_concurrency())));
+}
 } // namespace engine

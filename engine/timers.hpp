@@ -46,3 +46,8 @@ private:
 };
 
 } // namespace engine
+
+namespace engine {
+// Worker threads the engine may use now (tbb::global_control included).
+int active_threads();
+} // namespace engine

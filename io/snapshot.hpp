@@ -20,9 +20,9 @@ namespace io {
 
 struct Dataset {
     std::string name;
-    int columns = 1;                 // 1 for scalars, 3 for vectors
-    std::vector<double> values;      // row-major, size = rows * columns
-    std::vector<std::int64_t> ids;   // used instead of values for integer data
+    int columns = 1;               // 1 for scalars, 3 for vectors
+    std::vector<double> values;    // row-major, size = rows * columns
+    std::vector<std::int64_t> ids; // used instead of values for integer data
     bool is_integer() const { return !ids.empty(); }
 };
 
@@ -33,7 +33,7 @@ struct SnapshotData {
     double time = 0;
     std::string run_name = "spmhd";
     std::string code_version;
-    std::map<std::string, std::string> parameters;  // resolved configuration
+    std::map<std::string, std::string> parameters;   // resolved configuration
     std::map<std::string, std::string> hydro_scheme; // kernel, hfact, switches
     std::vector<Dataset> datasets;                   // PartType0 fields
 

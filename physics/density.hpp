@@ -38,7 +38,8 @@ namespace detail {
 template <int Dim>
 double pow_dim(double x) {
     double r = x;
-    for (int d = 1; d < Dim; ++d) r *= x;
+    for (int d = 1; d < Dim; ++d)
+        r *= x;
     return r;
 }
 } // namespace detail
@@ -83,8 +84,8 @@ void density_sum(double h, double m_self, const std::uint32_t* nbr, std::size_t 
 
 template <int Dim, class K>
 DensityResult solve_density(std::size_t i, const std::uint32_t* nbr, std::size_t nn,
-                            const DensityInputs<Dim>& in, double h_guess,
-                            const DensityParams& p, double* r2) {
+                            const DensityInputs<Dim>& in, double h_guess, const DensityParams& p,
+                            double* r2) {
     neighbour_r2<Dim>(i, nbr, nn, in, r2);
     const double m = in.m[i];
     const double mh = m * detail::pow_dim<Dim>(p.hfact);
@@ -119,9 +120,10 @@ DensityResult solve_density(std::size_t i, const std::uint32_t* nbr, std::size_t
     if (!res.converged && !res.h_limited) {
         // Bisection on a bracket [lo, hi] with f(lo) > 0 > f(hi).
         double lo = h, hi = h;
-        while (f_of(lo, rho, drho) < 0) lo *= 0.5, ++res.evaluations;
-        while (f_of(hi, rho, drho) > 0 && hi < p.h_max) hi = std::fmin(hi * 1.5, p.h_max),
-                                                          ++res.evaluations;
+        while (f_of(lo, rho, drho) < 0)
+            lo *= 0.5, ++res.evaluations;
+        while (f_of(hi, rho, drho) > 0 && hi < p.h_max)
+            hi = std::fmin(hi * 1.5, p.h_max), ++res.evaluations;
         if (f_of(hi, rho, drho) > 0) res.h_limited = true;
         while (!res.h_limited && hi - lo > p.tolerance * lo) {
             const double mid = 0.5 * (lo + hi);

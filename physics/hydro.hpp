@@ -8,6 +8,7 @@
 //   auto out = physics::hydro_force<3, physics::CubicSpline, true, true>(i, nbr, nn, in);
 #pragma once
 
+#include "physics/math.hpp"
 #include "physics/periodic.hpp"
 
 #include <algorithm>
@@ -45,7 +46,7 @@ template <int Dim, class K>
 VelocityGradient<Dim> velocity_gradient(std::size_t i, const std::uint32_t* nbr, std::size_t nn,
                                         const HydroInputs<Dim>& in) {
     const double hi = in.h[i], hinv = 1.0 / hi;
-    const double fnorm = K::template norm<Dim>() * std::pow(hinv, Dim + 1);
+    const double fnorm = K::template norm<Dim>() * ipow<Dim + 1>(hinv);
     const double rmax2 = K::radius * K::radius * hi * hi;
     double div = 0, cx = 0, cy = 0, cz = 0;
 #pragma omp simd reduction(+ : div, cx, cy, cz)
@@ -62,7 +63,8 @@ VelocityGradient<Dim> velocity_gradient(std::size_t i, const std::uint32_t* nbr,
                              ? in.m[j] * fnorm * K::template dshape<Dim>(r * hinv) / r
                              : 0.0; // m_b F_ab / r: grad W = dx * F / r
         double vdotr = 0;
-        for (int d = 0; d < Dim; ++d) vdotr += dv[d] * dx[d];
+        for (int d = 0; d < Dim; ++d)
+            vdotr += dv[d] * dx[d];
         div += f * vdotr;
         if constexpr (Dim == 2) cz += f * (dv[0] * dx[1] - dv[1] * dx[0]);
         if constexpr (Dim == 3) {
@@ -97,7 +99,7 @@ template <int Dim, class K, bool Adiabatic, bool Conduction>
 HydroForce<Dim> hydro_force(std::size_t i, const std::uint32_t* nbr, std::size_t nn,
                             const HydroInputs<Dim>& in) {
     const double ha = in.h[i], hainv = 1.0 / ha;
-    const double fnorm_a = K::template norm<Dim>() * std::pow(hainv, Dim + 1);
+    const double fnorm_a = K::template norm<Dim>() * ipow<Dim + 1>(hainv);
     const double rho_a = in.rho[i], omega_a = in.omega[i];
     const double Pa_term = in.P[i] / (omega_a * rho_a * rho_a);
     const double ca = in.cs[i], alpha_a = in.alpha[i];
@@ -119,15 +121,16 @@ HydroForce<Dim> hydro_force(std::size_t i, const std::uint32_t* nbr, std::size_t
         const double qa = r * hainv, qb = r * hbinv;
         const bool in_a = qa < rsupport, in_b = qb < rsupport;
         const double Fa = in_a ? fnorm_a * K::template dshape<Dim>(qa) : 0.0;
-        const double Fb = in_b ? K::template norm<Dim>() * std::pow(hbinv, Dim + 1) *
-                                     K::template dshape<Dim>(qb)
-                               : 0.0;
+        const double Fb =
+            in_b ? K::template norm<Dim>() * ipow<Dim + 1>(hbinv) * K::template dshape<Dim>(qb)
+                 : 0.0;
         const double mb = (in_a || in_b) && r > 0 ? in.m[j] : 0.0;
         const double rho_b = in.rho[j], omega_b = in.omega[j];
         const double Fa_o = Fa / (omega_a * rho_a * rho_a);
         const double Fb_o = Fb / (omega_b * rho_b * rho_b);
         double vdotr = 0;
-        for (int d = 0; d < Dim; ++d) vdotr += dv[d] * dx[d];
+        for (int d = 0; d < Dim; ++d)
+            vdotr += dv[d] * dx[d];
         vdotr *= rinv;
 
         // Pressure.
@@ -156,8 +159,7 @@ HydroForce<Dim> hydro_force(std::size_t i, const std::uint32_t* nbr, std::size_t
         ax += frr * dx[0];
         if constexpr (Dim > 1) ay += frr * dx[1];
         if constexpr (Dim > 2) az += frr * dx[2];
-        const double vsig_pair =
-            mb > 0 ? std::fmax(ca, cb) + beta * std::fmax(-vdotr, 0.0) : 0.0;
+        const double vsig_pair = mb > 0 ? std::fmax(ca, cb) + beta * std::fmax(-vdotr, 0.0) : 0.0;
         vsig = std::fmax(vsig, vsig_pair);
     }
     HydroForce<Dim> out;

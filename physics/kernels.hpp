@@ -21,10 +21,13 @@
 namespace physics {
 
 namespace detail {
-constexpr double pos(double x) { return x > 0.0 ? x : 0.0; }
+constexpr double pos(double x) {
+    return x > 0.0 ? x : 0.0;
+}
 constexpr double pow_n(double x, int n) {
     double r = 1.0;
-    for (int i = 0; i < n; ++i) r *= x;
+    for (int i = 0; i < n; ++i)
+        r *= x;
     return r;
 }
 } // namespace detail
@@ -138,22 +141,26 @@ struct QuinticSpline : KernelBase<QuinticSpline> {
 template <int Order>
 struct Wendland : KernelBase<Wendland<Order>> {
     static_assert(Order == 2 || Order == 4 || Order == 6);
-    static constexpr const char* name = Order == 2 ? "wendland-c2" : Order == 4 ? "wendland-c4"
-                                                                               : "wendland-c6";
+    static constexpr const char* name = Order == 2   ? "wendland-c2"
+                                        : Order == 4 ? "wendland-c4"
+                                                     : "wendland-c6";
     static constexpr double radius = 2.0;
     static constexpr double hfact = Order == 2 ? 1.3 : Order == 4 ? 1.5 : 1.6;
 
     static double w_multi(double q) {
         const double s = q * 0.5, t = detail::pos(1.0 - s);
-        if constexpr (Order == 2) return detail::pow_n(t, 4) * (1.0 + 4.0 * s);
+        if constexpr (Order == 2)
+            return detail::pow_n(t, 4) * (1.0 + 4.0 * s);
         else if constexpr (Order == 4)
             return detail::pow_n(t, 6) * (1.0 + 6.0 * s + 35.0 / 3.0 * s * s);
-        else return detail::pow_n(t, 8) * (1.0 + 8.0 * s + 25.0 * s * s + 32.0 * s * s * s);
+        else
+            return detail::pow_n(t, 8) * (1.0 + 8.0 * s + 25.0 * s * s + 32.0 * s * s * s);
     }
     // d/dq = (1/2) d/ds.
     static double dw_multi(double q) {
         const double s = q * 0.5, t = detail::pos(1.0 - s);
-        if constexpr (Order == 2) return 0.5 * (-20.0 * s * detail::pow_n(t, 3));
+        if constexpr (Order == 2)
+            return 0.5 * (-20.0 * s * detail::pow_n(t, 3));
         else if constexpr (Order == 4)
             return 0.5 * (-56.0 / 3.0 * s * (1.0 + 5.0 * s) * detail::pow_n(t, 5));
         else
@@ -161,14 +168,19 @@ struct Wendland : KernelBase<Wendland<Order>> {
     }
     static double w_1d(double q) {
         const double s = q * 0.5, t = detail::pos(1.0 - s);
-        if constexpr (Order == 2) return detail::pow_n(t, 3) * (1.0 + 3.0 * s);
-        else if constexpr (Order == 4) return detail::pow_n(t, 5) * (1.0 + 5.0 * s + 8.0 * s * s);
-        else return detail::pow_n(t, 7) * (1.0 + 7.0 * s + 19.0 * s * s + 21.0 * s * s * s);
+        if constexpr (Order == 2)
+            return detail::pow_n(t, 3) * (1.0 + 3.0 * s);
+        else if constexpr (Order == 4)
+            return detail::pow_n(t, 5) * (1.0 + 5.0 * s + 8.0 * s * s);
+        else
+            return detail::pow_n(t, 7) * (1.0 + 7.0 * s + 19.0 * s * s + 21.0 * s * s * s);
     }
     static double dw_1d(double q) {
         const double s = q * 0.5, t = detail::pos(1.0 - s);
-        if constexpr (Order == 2) return 0.5 * (-12.0 * s * t * t);
-        else if constexpr (Order == 4) return 0.5 * (-14.0 * s * (1.0 + 4.0 * s) * detail::pow_n(t, 4));
+        if constexpr (Order == 2)
+            return 0.5 * (-12.0 * s * t * t);
+        else if constexpr (Order == 4)
+            return 0.5 * (-14.0 * s * (1.0 + 4.0 * s) * detail::pow_n(t, 4));
         else
             return 0.5 * (-6.0 * s * (3.0 + 18.0 * s + 35.0 * s * s) * detail::pow_n(t, 6));
     }
@@ -177,7 +189,8 @@ struct Wendland : KernelBase<Wendland<Order>> {
     template <int Dim>
     static constexpr double norm() {
         constexpr double pi = std::numbers::pi;
-        if constexpr (Dim == 1) return (Order == 2 ? 5.0 / 4.0 : Order == 4 ? 1.5 : 55.0 / 32.0) / 2.0;
+        if constexpr (Dim == 1)
+            return (Order == 2 ? 5.0 / 4.0 : Order == 4 ? 1.5 : 55.0 / 32.0) / 2.0;
         else if constexpr (Dim == 2)
             return (Order == 2 ? 7.0 / pi : Order == 4 ? 9.0 / pi : 78.0 / (7.0 * pi)) / 4.0;
         else
@@ -190,13 +203,17 @@ struct Wendland : KernelBase<Wendland<Order>> {
     // 1D has its own Wendland functions; 2D and 3D share theirs.
     template <int Dim>
     static double shape(double q) {
-        if constexpr (Dim == 1) return w_1d(q);
-        else return w_multi(q);
+        if constexpr (Dim == 1)
+            return w_1d(q);
+        else
+            return w_multi(q);
     }
     template <int Dim>
     static double dshape(double q) {
-        if constexpr (Dim == 1) return dw_1d(q);
-        else return dw_multi(q);
+        if constexpr (Dim == 1)
+            return dw_1d(q);
+        else
+            return dw_multi(q);
     }
 };
 
@@ -207,7 +224,8 @@ using WendlandC6 = Wendland<6>;
 using AnyKernel =
     std::variant<CubicSpline, QuarticSpline, QuinticSpline, WendlandC2, WendlandC4, WendlandC6>;
 
-inline constexpr std::string_view kernel_names = "cubic, quartic, quintic, wendland-c2, wendland-c4, wendland-c6";
+inline constexpr std::string_view kernel_names =
+    "cubic, quartic, quintic, wendland-c2, wendland-c4, wendland-c6";
 
 // Throws std::invalid_argument naming the allowed values.
 inline AnyKernel kernel_from_name(std::string_view name) {

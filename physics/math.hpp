@@ -7,7 +7,8 @@ namespace physics {
 template <int N>
 constexpr double ipow(double x) {
     double r = 1.0;
-    for (int k = 0; k < N; ++k) r *= x;
+    for (int k = 0; k < N; ++k)
+        r *= x;
     return r;
 }
 

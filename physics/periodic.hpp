@@ -21,8 +21,8 @@ struct PeriodicWrap {
     }
     // Branch-free so that neighbour loops vectorise; valid while |dx| < 1.5 L.
     double apply(double dx, int d) const {
-        return dx - length[d] * (static_cast<double>(dx > half[d]) -
-                                 static_cast<double>(dx < -half[d]));
+        return dx -
+               length[d] * (static_cast<double>(dx > half[d]) - static_cast<double>(dx < -half[d]));
     }
 };
 

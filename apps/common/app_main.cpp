@@ -25,10 +25,12 @@ Parameters resolved_parameters(const CLI::App& app) {
         std::string value;
         const auto& res = o->results();
         if (res.empty()) value = o->get_default_str();
-        for (std::size_t k = 0; k < res.size(); ++k) value += (k ? " " : "") + res[k];
+        for (std::size_t k = 0; k < res.size(); ++k)
+            value += (k ? " " : "") + res[k];
         if (!o->get_expected_min() && value.empty()) value = o->count() ? "true" : "false";
         std::string name = o->get_name();
-        while (!name.empty() && name.front() == '-') name.erase(name.begin());
+        while (!name.empty() && name.front() == '-')
+            name.erase(name.begin());
         params[name] = value;
     }
     return params;
@@ -36,7 +38,8 @@ Parameters resolved_parameters(const CLI::App& app) {
 
 std::string shell_quote(const std::string& s) {
     std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    for (char c : s)
+        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
 }
 } // namespace
@@ -52,8 +55,9 @@ int app_main(CLI::App& app, int argc, char** argv, const CommonOptions& opt,
     try {
         std::unique_ptr<tbb::global_control> threads;
         if (opt.threads > 0)
-            threads = std::make_unique<tbb::global_control>(
-                tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(opt.threads));
+            threads =
+                std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      static_cast<std::size_t>(opt.threads));
         std::filesystem::create_directories(opt.out);
         io::write_text_atomic(opt.out + "/config.toml", app.config_to_str(true, true));
         return body(resolved_parameters(app));
@@ -68,8 +72,10 @@ int app_main(CLI::App& app, int argc, char** argv, const CommonOptions& opt,
 
 void plot(const std::vector<std::string>& args) {
     if (args.empty()) return;
-    std::string cmd = "/usr/bin/python3 " + shell_quote(std::string(SPMHD_SCRIPTS_DIR) + "/" + args[0]);
-    for (std::size_t k = 1; k < args.size(); ++k) cmd += " " + shell_quote(args[k]);
+    std::string cmd =
+        "/usr/bin/python3 " + shell_quote(std::string(SPMHD_SCRIPTS_DIR) + "/" + args[0]);
+    for (std::size_t k = 1; k < args.size(); ++k)
+        cmd += " " + shell_quote(args[k]);
     if (std::system(cmd.c_str()) != 0)
         std::cerr << "warning: plotting failed (" << cmd << "); the data files are written\n";
 }

@@ -31,8 +31,8 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     app.add_option("--kernel", opt.kernel, "smoothing kernel")
-        ->check(CLI::IsMember({"cubic", "quartic", "quintic", "wendland-c2", "wendland-c4",
-                               "wendland-c6"}))
+        ->check(CLI::IsMember(
+            {"cubic", "quartic", "quintic", "wendland-c2", "wendland-c4", "wendland-c6"}))
         ->capture_default_str();
     app.add_option("--schedule", opt.schedule,
                    "graph: per-block task graph; barrier: parallel_for sweeps per stage")
@@ -94,8 +94,9 @@ nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int
                               static_cast<double>(std::max<std::size_t>(sim.steps(), 1)));
     nlohmann::json stages = nlohmann::json::array();
     std::ostringstream os;
-    os << "\n" << std::left << std::setw(14) << "stage" << std::right << std::setw(12)
-       << "busy [s]" << std::setw(9) << "share" << std::setw(14) << "us/part/step\n";
+    os << "\n"
+       << std::left << std::setw(14) << "stage" << std::right << std::setw(12) << "busy [s]"
+       << std::setw(9) << "share" << std::setw(14) << "us/part/step\n";
     for (const auto& name : t.order()) {
         const double b = t.busy(name);
         const double share = busy_total > 0 ? b / busy_total : 0;
@@ -104,19 +105,18 @@ nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int
         os << std::left << std::setw(14) << name << std::right << std::fixed << std::setprecision(3)
            << std::setw(12) << b << std::setw(8) << std::setprecision(1) << 100 * share << "%"
            << std::setw(13) << std::setprecision(3) << us << "\n";
-        stages.push_back({{"stage", name}, {"busy_seconds", b}, {"share", share},
-                          {"us_per_particle_step", us}});
+        stages.push_back(
+            {{"stage", name}, {"busy_seconds", b}, {"share", share}, {"us_per_particle_step", us}});
     }
     const double idle = std::max(0.0, wall * threads - busy_total);
     os << std::left << std::setw(14) << "idle+overhead" << std::right << std::setw(12)
        << std::setprecision(3) << idle << "\n"
        << "wall " << std::setprecision(3) << wall << " s, " << sim.steps() << " steps, "
-       << sim.particles().size() << " particles, " << threads << " threads: "
-       << std::setprecision(3) << wall * per << " us per particle per step\n";
+       << sim.particles().size() << " particles, " << threads
+       << " threads: " << std::setprecision(3) << wall * per << " us per particle per step\n";
     if (print) std::cout << os.str();
-    return {{"stages", stages},
-            {"idle_thread_seconds", idle},
-            {"us_per_particle_step", wall * per}};
+    return {
+        {"stages", stages}, {"idle_thread_seconds", idle}, {"us_per_particle_step", wall * per}};
 }
 
 void write_trace(const std::string& path, const engine::StageTimers& timers) {
@@ -130,9 +130,8 @@ void write_trace(const std::string& path, const engine::StageTimers& timers) {
                           {"pid", 0},
                           {"tid", e.thread},
                           {"args", {{"block", e.block}, {"step", e.step}}}});
-    io::write_text_atomic(path, nlohmann::json{{"traceEvents", events},
-                                               {"displayTimeUnit", "ms"}}
-                                    .dump());
+    io::write_text_atomic(
+        path, nlohmann::json{{"traceEvents", events}, {"displayTimeUnit", "ms"}}.dump());
 }
 
 // --- snapshots ------------------------------------------------------------
@@ -165,7 +164,8 @@ void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
             const double* x = p.col(f, d);
             // Coordinates relative to the box corner, as SWIFT writes them.
             const double origin = shift ? box.lo[d] : 0.0;
-            for (std::size_t i = 0; i < n; ++i) out[3 * i + d] = x[i] - origin;
+            for (std::size_t i = 0; i < n; ++i)
+                out[3 * i + d] = x[i] - origin;
         }
         return out;
     };
@@ -195,14 +195,16 @@ void Run<Dim>::log_row(const engine::Simulation<Dim>& sim) {
     std::ostringstream os;
     os << std::setprecision(12) << sim.time() << ',' << sim.steps() << ',' << s.kinetic << ','
        << s.thermal << ',' << s.total();
-    for (int d = 0; d < 3; ++d) os << ',' << (d < Dim ? s.momentum[d] : 0.0);
+    for (int d = 0; d < 3; ++d)
+        os << ',' << (d < Dim ? s.momentum[d] : 0.0);
     energy_rows_.push_back(os.str());
 }
 
 template <int Dim>
 void Run<Dim>::write_energy_csv() const {
     std::string text = "time,step,kinetic,thermal,total,momentum_x,momentum_y,momentum_z\n";
-    for (const auto& r : energy_rows_) text += r + "\n";
+    for (const auto& r : energy_rows_)
+        text += r + "\n";
     io::write_text_atomic(opt_.out + "/energy.csv", text);
 }
 
@@ -219,7 +221,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
                             const Diagnostics& on_output) {
     using clock = std::chrono::steady_clock;
     RunResult result;
-    const int threads = tbb::this_task_arena::max_concurrency();
+    const int threads = engine::active_threads();
     std::filesystem::create_directories(opt_.out);
     sim.set_schedule(schedule_from(opt_));
     sim.enable_trace(!opt_.trace.empty());
@@ -263,7 +265,8 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
             if (!opt_.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
                 last_progress = now;
                 const double elapsed = std::chrono::duration<double>(now - t_start).count();
-                const double eta = elapsed * (opt_.t_end - sim.time()) / std::max(sim.time(), 1e-30);
+                const double eta =
+                    elapsed * (opt_.t_end - sim.time()) / std::max(sim.time(), 1e-30);
                 std::fprintf(stderr, "step %6zu  t = %.5g  dt = %.3e  elapsed %.1f s  ETA %.1f s\n",
                              sim.steps(), sim.time(), sim.next_dt(), elapsed, eta);
             }

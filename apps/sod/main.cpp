@@ -22,8 +22,10 @@ int run(const apps::CommonOptions& opt, const apps::sod::SodConfig& cfg,
     const double hfact =
         opt.hfact > 0 ? opt.hfact : physics::kernel_default_hfact(scene.numerics.kernel);
     engine::Particles<Dim> ic;
-    if constexpr (Dim == 1) ic = apps::sod::make_tube_1d(cfg, hfact);
-    else ic = apps::sod::make_tube_3d(cfg, hfact);
+    if constexpr (Dim == 1)
+        ic = apps::sod::make_tube_1d(cfg, hfact);
+    else
+        ic = apps::sod::make_tube_3d(cfg, hfact);
     engine::Simulation<Dim> sim(scene, std::move(ic));
 
     apps::Run<Dim> driver(opt, "sph-sod", params);

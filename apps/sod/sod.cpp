@@ -70,9 +70,12 @@ engine::Particles<1> make_tube_1d(const SodConfig& cfg, double hfact) {
     check(cfg, 2 * ratio);
     const double dx = 1.0 / cfg.n, m = cfg.rho_left * dx;
     std::vector<double> x;
-    for (int k = 0; k < cfg.n / 2; ++k) x.push_back(-0.5 + (k + 0.5) * dx);
-    for (int k = 0; k < cfg.n / ratio; ++k) x.push_back((k + 0.5) * dx * ratio);
-    for (int k = 0; k < cfg.n / 2; ++k) x.push_back(1.0 + (k + 0.5) * dx);
+    for (int k = 0; k < cfg.n / 2; ++k)
+        x.push_back(-0.5 + (k + 0.5) * dx);
+    for (int k = 0; k < cfg.n / ratio; ++k)
+        x.push_back((k + 0.5) * dx * ratio);
+    for (int k = 0; k < cfg.n / 2; ++k)
+        x.push_back(1.0 + (k + 0.5) * dx);
     engine::Particles<1> p(x.size(), initial_fields);
     std::copy(x.begin(), x.end(), p.col(Field::position));
     fill_thermal(p, cfg, hfact, m);
@@ -90,15 +93,16 @@ engine::Particles<3> make_tube_3d(const SodConfig& cfg, double hfact) {
         for (int i = 0; i < nx; ++i)
             for (int j = 0; j < ny; ++j)
                 for (int k = 0; k < ny; ++k)
-                    pos.push_back({x0 + (i + 0.5) * spacing, (j + 0.5) * spacing,
-                                   (k + 0.5) * spacing});
+                    pos.push_back(
+                        {x0 + (i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing});
     };
     lattice(-0.5, 0.5, dx, cross);
     lattice(0.0, 1.0, dx * ratio, cross / ratio);
     lattice(1.0, 0.5, dx, cross);
     engine::Particles<3> p(pos.size(), initial_fields);
     for (std::size_t i = 0; i < pos.size(); ++i)
-        for (int d = 0; d < 3; ++d) p.col(Field::position, d)[i] = pos[i][d];
+        for (int d = 0; d < 3; ++d)
+            p.col(Field::position, d)[i] = pos[i][d];
     fill_thermal(p, cfg, hfact, m);
     return p;
 }

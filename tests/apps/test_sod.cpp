@@ -26,7 +26,8 @@ SodRun run_sod(int n, double gamma = 1.4) {
     sim.initialise();
     SodRun r;
     r.energy0 = sim.sums().total();
-    while (sim.time() < 0.2 - 1e-12) sim.step(0.2 - sim.time());
+    while (sim.time() < 0.2 - 1e-12)
+        sim.step(0.2 - sim.time());
     r.energy1 = sim.sums().total();
     r.errors = apps::sod::l1_errors<1>(sim, cfg);
     r.steps = sim.steps();
@@ -44,8 +45,8 @@ SodRun run_sod(int n, double gamma = 1.4) {
 // rate of at least 0.5 (discontinuities cap SPH at first order; the contact
 // converges at ~0.6 in density).
 TEST(Sod, L1ErrorsBelowLimitsAndConverging) {
-    const SodRun coarse = run_sod(800);  // 400 particles in the left half
-    const SodRun fine = run_sod(1600);   // 800 particles in the left half
+    const SodRun coarse = run_sod(800); // 400 particles in the left half
+    const SodRun fine = run_sod(1600);  // 800 particles in the left half
     EXPECT_LT(coarse.errors.rho, 5e-3);
     EXPECT_LT(coarse.errors.P, 5e-3);
     EXPECT_LT(coarse.errors.vx, 8e-3);

@@ -63,8 +63,11 @@ struct LatticeDerivatives : ::testing::Test {
 TEST_F(LatticeDerivatives, DensityAndSmoothingLength) {
     const double dx = 1.0 / n;
     // rho = 1 to the accuracy of the lattice kernel sum; h = 1.2 dx (rho0/rho)^(1/3).
-    EXPECT_LT(max_error(f(Field::density), [](std::size_t) { return 1.0; }, 1.0), 1e-3);
-    EXPECT_LT(max_error(f(Field::smoothing_length), [&](std::size_t) { return 1.2 * dx; }, 1.2 * dx),
+    EXPECT_LT(max_error(
+                  f(Field::density), [](std::size_t) { return 1.0; }, 1.0),
+              1e-3);
+    EXPECT_LT(max_error(
+                  f(Field::smoothing_length), [&](std::size_t) { return 1.2 * dx; }, 1.2 * dx),
               3.6e-4);
     // rho(h) and the kernel sum agree (h is reset from rho after convergence).
     for (std::size_t i = 0; i < sim->particles().size(); i += 101)
@@ -73,36 +76,45 @@ TEST_F(LatticeDerivatives, DensityAndSmoothingLength) {
 }
 
 TEST_F(LatticeDerivatives, DivergenceOfVelocity) {
-    const double e = max_error(f(Field::div_v), [&](std::size_t i) { return v0 * k * std::cos(k * x(i)); },
-                               v0 * k);
+    const double e = max_error(
+        f(Field::div_v), [&](std::size_t i) { return v0 * k * std::cos(k * x(i)); }, v0 * k);
     EXPECT_LT(e, 1e-3);
 }
 
 TEST_F(LatticeDerivatives, CurlOfVelocity) {
-    EXPECT_LT(max_error(f(Field::curl_v, 0), [](std::size_t) { return 0.0; }, v0 * k), 1.5e-3);
-    EXPECT_LT(max_error(f(Field::curl_v, 1), [&](std::size_t i) { return v0 * k * std::sin(k * x(i)); },
-                        v0 * k),
+    EXPECT_LT(max_error(
+                  f(Field::curl_v, 0), [](std::size_t) { return 0.0; }, v0 * k),
               1.5e-3);
-    EXPECT_LT(max_error(f(Field::curl_v, 2), [&](std::size_t i) { return v0 * k * std::cos(k * x(i)); },
-                        v0 * k),
+    EXPECT_LT(max_error(
+                  f(Field::curl_v, 1), [&](std::size_t i) { return v0 * k * std::sin(k * x(i)); },
+                  v0 * k),
+              1.5e-3);
+    EXPECT_LT(max_error(
+                  f(Field::curl_v, 2), [&](std::size_t i) { return v0 * k * std::cos(k * x(i)); },
+                  v0 * k),
               1.5e-3);
 }
 
 TEST_F(LatticeDerivatives, PressureForce) {
     const double amp = (gamma_ - 1.0) * du * k;
-    EXPECT_LT(max_error(f(Field::acceleration, 0),
-                        [&](std::size_t i) { return -amp * std::cos(k * x(i)); }, amp),
+    EXPECT_LT(max_error(
+                  f(Field::acceleration, 0),
+                  [&](std::size_t i) { return -amp * std::cos(k * x(i)); }, amp),
               1e-3);
-    EXPECT_LT(max_error(f(Field::acceleration, 1), [](std::size_t) { return 0.0; }, amp), 1e-3);
+    EXPECT_LT(max_error(
+                  f(Field::acceleration, 1), [](std::size_t) { return 0.0; }, amp),
+              1e-3);
 }
 
 TEST_F(LatticeDerivatives, InternalEnergyEquation) {
     const double* u = f(Field::internal_energy);
     const double amp = (gamma_ - 1.0) * u0 * v0 * k;
-    EXPECT_LT(max_error(f(Field::dudt),
-                        [&](std::size_t i) { return -(gamma_ - 1.0) * u[i] * v0 * k * std::cos(k * x(i)); },
-                        amp),
-              1e-3);
+    EXPECT_LT(
+        max_error(
+            f(Field::dudt),
+            [&](std::size_t i) { return -(gamma_ - 1.0) * u[i] * v0 * k * std::cos(k * x(i)); },
+            amp),
+        1e-3);
 }
 
 } // namespace

@@ -16,13 +16,16 @@ void expect_same_as_brute_force(const engine::Box<Dim>& box, std::size_t n, unsi
     for (int d = 0; d < Dim; ++d) {
         std::uniform_real_distribution<double> u(box.lo[d], box.hi[d]);
         x[d].resize(n);
-        for (auto& v : x[d]) v = u(rng);
+        for (auto& v : x[d])
+            v = u(rng);
     }
     std::uniform_real_distribution<double> rr(0.02, 0.12); // variable search radii
     std::vector<double> radius(n);
-    for (auto& r : radius) r = rr(rng);
+    for (auto& r : radius)
+        r = rr(rng);
     std::array<const double*, Dim> ptr;
-    for (int d = 0; d < Dim; ++d) ptr[d] = x[d].data();
+    for (int d = 0; d < Dim; ++d)
+        ptr[d] = x[d].data();
 
     const auto tree = engine::NeighbourSearch<Dim>(box).build(ptr, radius.data(), n);
     const auto brute = engine::brute_force_neighbours<Dim>(box, ptr, radius.data(), n);
@@ -54,12 +57,14 @@ TEST(Neighbours, ListsAreSymmetricAndSorted) {
     std::array<std::vector<double>, 3> x;
     for (auto& c : x) {
         c.resize(n);
-        for (auto& v : c) v = u(rng);
+        for (auto& v : c)
+            v = u(rng);
     }
     std::vector<double> radius(n);
-    for (auto& r : radius) r = rr(rng);
-    const auto lists = engine::NeighbourSearch<3>(box).build({x[0].data(), x[1].data(), x[2].data()},
-                                                             radius.data(), n);
+    for (auto& r : radius)
+        r = rr(rng);
+    const auto lists = engine::NeighbourSearch<3>(box).build(
+        {x[0].data(), x[1].data(), x[2].data()}, radius.data(), n);
     for (std::size_t i = 0; i < n; ++i) {
         const auto li = lists.of(i);
         ASSERT_TRUE(std::is_sorted(li.begin(), li.end()));
@@ -73,7 +78,8 @@ TEST(Neighbours, ListsAreSymmetricAndSorted) {
 TEST(Neighbours, RejectsPeriodicBoxSmallerThanTwiceTheSearchRadius) {
     const engine::Box<1> box{{0}, {1}, {true}};
     std::vector<double> x = {0.1, 0.5}, r = {0.6, 0.6};
-    EXPECT_THROW(engine::NeighbourSearch<1>(box).build({x.data()}, r.data(), 2), std::runtime_error);
+    EXPECT_THROW(engine::NeighbourSearch<1>(box).build({x.data()}, r.data(), 2),
+                 std::runtime_error);
 }
 
 TEST(Neighbours, FiftySevenOnACubicLatticeWithTheCubicKernel) {
@@ -91,7 +97,8 @@ TEST(Neighbours, FiftySevenOnACubicLatticeWithTheCubicKernel) {
         for (auto j : sim.neighbours().of(i)) {
             double r2 = 0;
             for (int d = 0; d < 3; ++d) {
-                double dx = p.col(engine::Field::position, d)[i] - p.col(engine::Field::position, d)[j];
+                double dx =
+                    p.col(engine::Field::position, d)[i] - p.col(engine::Field::position, d)[j];
                 dx -= std::round(dx);
                 r2 += dx * dx;
             }

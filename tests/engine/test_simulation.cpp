@@ -35,7 +35,8 @@ std::unique_ptr<engine::Simulation<3>> run_stirred(int threads, engine::Schedule
     auto sim = std::make_unique<engine::Simulation<3>>(stirred_scene(), stirred_box(12));
     sim->set_schedule(schedule);
     sim->initialise();
-    for (int s = 0; s < steps; ++s) sim->step(1.0);
+    for (int s = 0; s < steps; ++s)
+        sim->step(1.0);
     return sim;
 }
 
@@ -78,7 +79,8 @@ TEST(Simulation, ConservesLinearMomentumToRoundOff) {
             scale += ic.col(Field::mass)[i] * std::fabs(ic.col(Field::velocity, d)[i]);
         }
     const auto sums = sim->sums();
-    for (int d = 0; d < 3; ++d) EXPECT_NEAR(sums.momentum[d], p0[d], 1e-13 * scale) << "axis " << d;
+    for (int d = 0; d < 3; ++d)
+        EXPECT_NEAR(sums.momentum[d], p0[d], 1e-13 * scale) << "axis " << d;
     EXPECT_GT(sim->steps(), 0u);
     (void)p;
 }
@@ -87,7 +89,8 @@ TEST(Simulation, StirredBoxConservesEnergy) {
     auto sim = std::make_unique<engine::Simulation<3>>(stirred_scene(), stirred_box(12));
     sim->initialise();
     const double e0 = sim->sums().total();
-    for (int s = 0; s < 40; ++s) sim->step(1.0);
+    for (int s = 0; s < 40; ++s)
+        sim->step(1.0);
     EXPECT_GT(sim->sums().thermal, 0.0);
     EXPECT_NEAR(sim->sums().total(), e0, 1e-3 * e0);
 }
@@ -116,16 +119,31 @@ TEST(Simulation, HydroSceneAllocatesOnlyHydroFieldsAndRunsHydroStages) {
     std::vector<std::string> fields;
     sim.particles().allocated().for_each(
         [&](Field f) { fields.emplace_back(engine::field_name(f)); });
-    const std::vector<std::string> expected = {
-        "position", "velocity", "velocity_half", "velocity_pred", "acceleration", "mass",
-        "smoothing_length", "density", "omega", "pressure", "sound_speed", "internal_energy",
-        "internal_energy_half", "internal_energy_pred", "dudt", "div_v", "curl_v", "alpha_visc",
-        "vsig_max"};
+    const std::vector<std::string> expected = {"position",
+                                               "velocity",
+                                               "velocity_half",
+                                               "velocity_pred",
+                                               "acceleration",
+                                               "mass",
+                                               "smoothing_length",
+                                               "density",
+                                               "omega",
+                                               "pressure",
+                                               "sound_speed",
+                                               "internal_energy",
+                                               "internal_energy_half",
+                                               "internal_energy_pred",
+                                               "dudt",
+                                               "div_v",
+                                               "curl_v",
+                                               "alpha_visc",
+                                               "vsig_max"};
     EXPECT_EQ(fields, expected);
     std::vector<std::string> stages;
-    for (const auto& s : sim.graph().stages()) stages.push_back(s.name);
+    for (const auto& s : sim.graph().stages())
+        stages.push_back(s.name);
     EXPECT_EQ(stages, (std::vector<std::string>{"density", "gradients", "switches", "forces",
-                                                 "integrate", "diagnostics"}));
+                                                "integrate", "diagnostics"}));
 }
 
 TEST(Simulation, IsothermalSceneCarriesNoInternalEnergy) {

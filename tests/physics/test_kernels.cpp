@@ -39,9 +39,9 @@ double normalisation() {
 
 template <class K>
 class KernelTest : public ::testing::Test {};
-using Kernels = ::testing::Types<physics::CubicSpline, physics::QuarticSpline,
-                                 physics::QuinticSpline, physics::WendlandC2, physics::WendlandC4,
-                                 physics::WendlandC6>;
+using Kernels =
+    ::testing::Types<physics::CubicSpline, physics::QuarticSpline, physics::QuinticSpline,
+                     physics::WendlandC2, physics::WendlandC4, physics::WendlandC6>;
 TYPED_TEST_SUITE(KernelTest, Kernels);
 
 TYPED_TEST(KernelTest, NormalisedInOneTwoThreeDimensions) {
@@ -71,8 +71,10 @@ TYPED_TEST(KernelTest, DerivativeMatchesFiniteDifferences) {
     const double h = 0.7, eps = 1e-6;
     for (double q = 0.05; q < K::radius; q += 0.0731) {
         const double r = q * h;
-        const double fd1 = (K::template W<1>(r + eps, h) - K::template W<1>(r - eps, h)) / (2 * eps);
-        const double fd3 = (K::template W<3>(r + eps, h) - K::template W<3>(r - eps, h)) / (2 * eps);
+        const double fd1 =
+            (K::template W<1>(r + eps, h) - K::template W<1>(r - eps, h)) / (2 * eps);
+        const double fd3 =
+            (K::template W<3>(r + eps, h) - K::template W<3>(r - eps, h)) / (2 * eps);
         EXPECT_NEAR((K::template F<1>(r, h)), fd1, 1e-7 * (1 + std::fabs(fd1))) << "q = " << q;
         EXPECT_NEAR((K::template F<3>(r, h)), fd3, 1e-7 * (1 + std::fabs(fd3))) << "q = " << q;
         const double fdh =

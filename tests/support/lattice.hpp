@@ -35,7 +35,9 @@ inline engine::Particles<3> cubic_lattice(int n, double rho0, double hfact,
     return p;
 }
 
-inline engine::Box<3> unit_box() { return {{0, 0, 0}, {1, 1, 1}, {true, true, true}}; }
+inline engine::Box<3> unit_box() {
+    return {{0, 0, 0}, {1, 1, 1}, {true, true, true}};
+}
 inline engine::Box<3> slab_box(int n, int ny, int nz) {
     return {{0, 0, 0}, {1, double(ny) / n, double(nz) / n}, {true, true, true}};
 }
@@ -45,7 +47,8 @@ inline void perturb_velocities(engine::Particles<3>& p, double amp, unsigned see
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-amp, amp);
     for (int d = 0; d < 3; ++d)
-        for (std::size_t i = 0; i < p.size(); ++i) p.col(engine::Field::velocity, d)[i] = u(rng);
+        for (std::size_t i = 0; i < p.size(); ++i)
+            p.col(engine::Field::velocity, d)[i] = u(rng);
 }
 
 } // namespace testing_support
