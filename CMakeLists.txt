@@ -22,7 +22,10 @@ if(SPMHD_NATIVE)
   add_compile_options(-march=native)
 endif()
 if(SPMHD_SANITIZE STREQUAL "address")
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # vptr is off: oneTBB's flow graph downcasts its internal task types in
+  # headers compiled into our objects, which UBSan's vptr check flags.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 elseif(SPMHD_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)

@@ -34,10 +34,28 @@ enum class Field : int {
     alpha_visc,
     alpha_cond,
     vsig_max, // max signal speed over neighbours (Courant condition)
+    // MHD (allocated only by magnetic scenes)
+    B_over_rho, // evolved B/rho at the full step
+    B_over_rho_half,
+    B_over_rho_pred,
+    dBrho_dt,
+    B,           // B = rho (B/rho)_pred, set by the density stage
+    psi_ch,      // evolved psi / c_h
+    psi_ch_half,
+    psi_ch_pred,
+    dpsi_dt,
+    div_B,       // difference form (cleaning, diagnostics)
+    div_B_sym,   // symmetric form (tensile correction)
+    curl_B,
+    grad_B_norm, // Frobenius norm of dB^i/dx^j
+    alpha_B,
+    alpha_B_old, // start-of-step value for evolved switches
     count
 };
 
-enum class Shape { scalar, vector, curl }; // curl: 1 component in 2D, 3 in 3D, 0 in 1D
+// vector: Dim components; velocity: Dim in hydro, 3 in MHD (1.5D/2.5D);
+// triple: always 3; curl: 1 component in 2D, 3 in 3D, 0 in 1D.
+enum class Shape { scalar, vector, velocity, triple, curl };
 
 struct FieldInfo {
     std::string_view name;
@@ -46,10 +64,10 @@ struct FieldInfo {
 
 inline constexpr std::array<FieldInfo, static_cast<std::size_t>(Field::count)> field_info{{
     {"position", Shape::vector},
-    {"velocity", Shape::vector},
-    {"velocity_half", Shape::vector},
-    {"velocity_pred", Shape::vector},
-    {"acceleration", Shape::vector},
+    {"velocity", Shape::velocity},
+    {"velocity_half", Shape::velocity},
+    {"velocity_pred", Shape::velocity},
+    {"acceleration", Shape::velocity},
     {"mass", Shape::scalar},
     {"smoothing_length", Shape::scalar},
     {"density", Shape::scalar},
@@ -65,21 +83,36 @@ inline constexpr std::array<FieldInfo, static_cast<std::size_t>(Field::count)> f
     {"alpha_visc", Shape::scalar},
     {"alpha_cond", Shape::scalar},
     {"vsig_max", Shape::scalar},
+    {"B_over_rho", Shape::triple},
+    {"B_over_rho_half", Shape::triple},
+    {"B_over_rho_pred", Shape::triple},
+    {"dBrho_dt", Shape::triple},
+    {"B", Shape::triple},
+    {"psi_ch", Shape::scalar},
+    {"psi_ch_half", Shape::scalar},
+    {"psi_ch_pred", Shape::scalar},
+    {"dpsi_dt", Shape::scalar},
+    {"div_B", Shape::scalar},
+    {"div_B_sym", Shape::scalar},
+    {"curl_B", Shape::triple},
+    {"grad_B_norm", Shape::scalar},
+    {"alpha_B", Shape::scalar},
+    {"alpha_B_old", Shape::scalar},
 }};
 
 constexpr std::string_view field_name(Field f) {
     return field_info[static_cast<std::size_t>(f)].name;
 }
 
+// Components of a field; velocity-shaped fields have `velocity_components`.
 template <int Dim>
-constexpr int component_count(Field f) {
+constexpr int component_count(Field f, int velocity_components = Dim) {
     switch (field_info[static_cast<std::size_t>(f)].shape) {
-    case Shape::scalar:
-        return 1;
-    case Shape::vector:
-        return Dim;
-    case Shape::curl:
-        return Dim == 1 ? 0 : Dim == 2 ? 1 : 3;
+    case Shape::scalar: return 1;
+    case Shape::vector: return Dim;
+    case Shape::velocity: return velocity_components;
+    case Shape::triple: return 3;
+    case Shape::curl: return Dim == 1 ? 0 : Dim == 2 ? 1 : 3;
     }
     return 1;
 }

@@ -30,10 +30,20 @@ public:
     }
     void allocate(Field f) {
         auto& cols = columns_[index(f)];
-        if (!cols.empty()) return;
-        cols.assign(static_cast<std::size_t>(component_count<Dim>(f)),
-                    std::vector<double>(n_, 0.0));
+        if (allocated_.has(f)) return;
+        cols.assign(static_cast<std::size_t>(components(f)), std::vector<double>(n_, 0.0));
         allocated_.set(f);
+    }
+    int components(Field f) const { return component_count<Dim>(f, velocity_components_); }
+    int velocity_components() const { return velocity_components_; }
+    // MHD scenes carry 3 velocity components in any dimension; widening keeps
+    // the existing components and zero-fills the new ones.
+    void set_velocity_components(int n) {
+        velocity_components_ = n;
+        allocated_.for_each([&](Field f) {
+            columns_[index(f)].resize(static_cast<std::size_t>(components(f)),
+                                      std::vector<double>(n_, 0.0));
+        });
     }
 
     // Frees a field the scene does not use (e.g. u handed to an isothermal scene).
@@ -86,6 +96,7 @@ private:
     }
 
     std::size_t n_ = 0;
+    int velocity_components_ = Dim;
     FieldSet allocated_;
     std::vector<std::int64_t> ids_;
     std::array<std::vector<std::vector<double>>, static_cast<std::size_t>(Field::count)> columns_;

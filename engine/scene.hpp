@@ -10,6 +10,7 @@
 #pragma once
 
 #include "engine/neighbours.hpp"
+#include "physics/hydro.hpp"
 #include "physics/kernels.hpp"
 
 #include <optional>
@@ -37,6 +38,27 @@ struct ConductivityConst {
 };
 using ConductivitySwitch = std::variant<ConductivityConst>;
 
+// Resistivity switches (DESIGN section 4, switch table).
+struct ResistivityConst {
+    double alpha_B = 1.0;
+};
+struct ResistivityPM05 { // Price & Monaghan 2005, evolved
+    double alpha_min = 0.0, alpha_max = 1.0;
+};
+struct ResistivityTP13 { // Tricco & Price 2013, alpha_B = h |grad B| / |B|
+    double alpha_min = 0.0, alpha_max = 1.0;
+};
+using ResistivitySwitch = std::variant<ResistivityConst, ResistivityPM05, ResistivityTP13>;
+
+struct MhdConfig {
+    ResistivitySwitch resistivity = ResistivityTP13{};
+    physics::ResistiveSignal signal = physics::ResistiveSignal::cross_velocity;
+    bool cleaning = true;      // constrained hyperbolic/parabolic cleaning (Tricco, Price & Bate 2016)
+    double sigma = 1.0;        // cleaning damping: ~1 in 3D, 0.2-0.3 in 2D
+    double clean_factor = 1.0; // c_h = f sqrt(c_s^2 + v_A^2)
+    bool tensile_correction = true; // Borve et al. 2001 with the beta ramp
+};
+
 struct NumericsConfig {
     physics::AnyKernel kernel = physics::CubicSpline{};
     double hfact = 0; // 0: the kernel's default
@@ -54,6 +76,7 @@ struct Scene {
     Eos eos = Adiabatic{};
     std::optional<ViscositySwitch> viscosity = ViscosityConst{};
     std::optional<ConductivitySwitch> conductivity; // off unless asked for
+    std::optional<MhdConfig> mhd;                   // hydro unless asked for
     NumericsConfig numerics;
 
     bool adiabatic() const { return std::holds_alternative<Adiabatic>(eos); }

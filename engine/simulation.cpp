@@ -14,6 +14,7 @@
 #include <numeric>
 #include <sstream>
 #include <type_traits>
+#include <unordered_map>
 
 namespace engine {
 namespace {
@@ -53,6 +54,11 @@ Simulation<Dim>::Simulation(Scene<Dim> scene, Particles<Dim> initial)
                                         std::string(field_name(f)) + "'");
     if (scene_.adiabatic() && !p_.has(Field::internal_energy))
         throw std::invalid_argument("an adiabatic scene needs initial internal energies");
+    if (mhd()) {
+        if (!p_.has(Field::B))
+            throw std::invalid_argument("an MHD scene needs the initial magnetic field B");
+        p_.set_velocity_components(3);
+    }
     block_size_ =
         scene_.numerics.block_size ? scene_.numerics.block_size : default_block_size(p_.size());
     allocate_fields();
@@ -75,6 +81,15 @@ void Simulation<Dim>::allocate_fields() {
     else
         p_.release(Field::internal_energy); // isothermal: no energy equation
     if (scene_.conductivity) p_.allocate(Field::alpha_cond);
+    if (mhd()) {
+        for (Field f : {Field::B_over_rho, Field::B_over_rho_half, Field::B_over_rho_pred,
+                        Field::dBrho_dt, Field::B, Field::psi_ch, Field::psi_ch_half,
+                        Field::psi_ch_pred, Field::dpsi_dt, Field::div_B, Field::div_B_sym,
+                        Field::curl_B, Field::grad_B_norm, Field::alpha_B})
+            p_.allocate(f);
+        if (std::holds_alternative<ResistivityPM05>(scene_.mhd->resistivity))
+            p_.allocate(Field::alpha_B_old);
+    }
 }
 
 // --- neighbour lists ------------------------------------------------------
@@ -207,6 +222,27 @@ std::vector<Stage> Simulation<Dim>::make_stages() {
     }
     FieldSet force_writes{F::acceleration, F::vsig_max};
     if (adiabatic) force_writes.set(F::dudt);
+    FieldSet dens_writes{F::smoothing_length, F::density, F::omega, F::pressure, F::sound_speed};
+    FieldSet switch_own{F::div_v, F::curl_v, F::sound_speed, F::smoothing_length};
+    FieldSet force_own = force_halo;
+    FieldSet diag_own{F::velocity, F::mass};
+    if (adiabatic) diag_own.set(F::internal_energy);
+    const FieldSet magnetic_halo{F::position, F::mass, F::smoothing_length, F::density, F::omega,
+                                 F::B};
+    if (mhd()) {
+        dens_own.set(F::B_over_rho_pred);
+        dens_writes.set(F::B);
+        switch_own = switch_own | FieldSet{F::B, F::density, F::div_B, F::curl_B, F::grad_B_norm};
+        if (p_.has(F::alpha_B_old)) switch_own.set(F::alpha_B_old);
+        switch_writes.set(F::alpha_B);
+        force_halo = force_halo | FieldSet{F::B, F::psi_ch_pred, F::alpha_B};
+        force_own = force_halo | FieldSet{F::div_B, F::div_B_sym, F::div_v};
+        force_writes = force_writes | FieldSet{F::dBrho_dt, F::dpsi_dt};
+        kick_own = kick_own | FieldSet{F::B_over_rho_half, F::dBrho_dt, F::psi_ch_half, F::dpsi_dt};
+        kick_writes = kick_writes | FieldSet{F::B_over_rho, F::psi_ch};
+        diag_own = diag_own | FieldSet{F::B_over_rho, F::psi_ch, F::density, F::div_B,
+                                       F::smoothing_length, F::alpha_B};
+    }
 
     std::vector<Stage> st;
     std::visit(
@@ -228,13 +264,14 @@ std::vector<Stage> Simulation<Dim>::make_stages() {
                           switch_writes,
                           [this](std::size_t b) { switches_block(b); }});
             st.push_back({"forces", force_halo, force_halo, force_writes,
-                          [this](std::size_t b) { forces_block<K>(b); }});
+                          [this](std::size_t b) {
+                              if (mhd()) mhd_forces_block<K>(b);
+                              else forces_block<K>(b);
+                          }});
         },
         scene_.numerics.kernel);
     st.push_back(
         {"integrate", kick_own, {}, kick_writes, [this](std::size_t b) { integrate_block(b); }});
-    FieldSet diag_own{F::velocity, F::mass};
-    if (adiabatic) diag_own.set(F::internal_energy);
     st.push_back(
         {"diagnostics", diag_own, {}, {}, [this](std::size_t b) { diagnostics_block(b); }});
 
@@ -251,10 +288,8 @@ template <int Dim>
 physics::HydroInputs<Dim> Simulation<Dim>::hydro_inputs() const {
     using F = Field;
     physics::HydroInputs<Dim> in;
-    for (int d = 0; d < Dim; ++d) {
-        in.x[d] = p_.col(F::position, d);
-        in.v[d] = p_.col(F::velocity_pred, d);
-    }
+    for (int d = 0; d < Dim; ++d) in.x[d] = p_.col(F::position, d);
+    for (int d = 0; d < p_.velocity_components(); ++d) in.v[d] = p_.col(F::velocity_pred, d);
     in.m = p_.col(F::mass);
     in.h = p_.col(F::smoothing_length);
     in.rho = p_.col(F::density);
@@ -267,6 +302,17 @@ physics::HydroInputs<Dim> Simulation<Dim>::hydro_inputs() const {
     in.beta = scene_.numerics.beta;
     in.wrap = physics::PeriodicWrap<Dim>(scene_.box.periods());
     return in;
+}
+
+template <int Dim>
+physics::MhdInputs Simulation<Dim>::mhd_inputs() const {
+    physics::MhdInputs m;
+    for (int c = 0; c < 3; ++c) m.B[c] = p_.col(Field::B, c);
+    m.psi_ch = p_.col(Field::psi_ch_pred);
+    m.alpha_B = p_.col(Field::alpha_B);
+    m.clean_factor = scene_.mhd->clean_factor;
+    m.signal = scene_.mhd->signal;
+    return m;
 }
 
 template <int Dim>
@@ -317,6 +363,12 @@ void Simulation<Dim>::density_block(std::size_t b) {
             },
             scene_.eos);
     }
+    if (mhd()) // B = rho (B/rho) at the predicted time
+        for (int c = 0; c < 3; ++c) {
+            const double* brho = p_.col(F::B_over_rho_pred, c);
+            double* B = p_.col(F::B, c);
+            for (std::size_t i = block_begin(b); i < block_end(b); ++i) B[i] = rho[i] * brho[i];
+        }
     block_density_evals_[b] = evals;
     block_h_limited_[b] = limited;
 }
@@ -342,8 +394,60 @@ void Simulation<Dim>::gradients_block(std::size_t b) {
 }
 
 template <int Dim>
+template <class K>
+void Simulation<Dim>::magnetic_gradients_block(std::size_t b) {
+    auto in = hydro_inputs();
+    const auto mhd_in = mhd_inputs();
+    in.mhd = &mhd_in;
+    double* divb = p_.col(Field::div_B);
+    double* divb_sym = p_.col(Field::div_B_sym);
+    double* gradb = p_.col(Field::grad_B_norm);
+    std::array<double*, 3> curl;
+    for (int c = 0; c < 3; ++c) curl[c] = p_.col(Field::curl_B, c);
+    for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+        const auto nb = lists_.of(i);
+        const auto g = physics::magnetic_gradient<Dim, K>(i, nb.data(), nb.size(), in);
+        divb[i] = g.div_diff;
+        divb_sym[i] = g.div_sym;
+        gradb[i] = g.frobenius();
+        for (int c = 0; c < 3; ++c) curl[c][i] = g.curl[c];
+    }
+}
+
+template <int Dim>
 void Simulation<Dim>::switches_block(std::size_t b) {
-    // Constant switches for now; evolved switches add their rules here.
+    if (mhd()) {
+        double* aB = p_.col(Field::alpha_B);
+        const double* h = p_.col(Field::smoothing_length);
+        const double* rho = p_.col(Field::density);
+        const double* cs = p_.col(Field::sound_speed);
+        const double* gradb = p_.col(Field::grad_B_norm);
+        const double* divb = p_.col(Field::div_B);
+        const double *Bx = p_.col(Field::B, 0), *By = p_.col(Field::B, 1), *Bz = p_.col(Field::B, 2);
+        const double *c0 = p_.col(Field::curl_B, 0), *c1 = p_.col(Field::curl_B, 1),
+                     *c2 = p_.col(Field::curl_B, 2);
+        const double* aold = p_.col_or_null(Field::alpha_B_old);
+        std::visit(
+            [&](const auto& sw) {
+                using S = std::decay_t<decltype(sw)>;
+                for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+                    const double B2 = Bx[i] * Bx[i] + By[i] * By[i] + Bz[i] * Bz[i];
+                    if constexpr (std::is_same_v<S, ResistivityConst>) aB[i] = sw.alpha_B;
+                    else if constexpr (std::is_same_v<S, ResistivityTP13>)
+                        aB[i] = physics::tp13_alpha_b(h[i], gradb[i], std::sqrt(B2), sw.alpha_min,
+                                                      sw.alpha_max);
+                    else {
+                        const double curl =
+                            std::sqrt(c0[i] * c0[i] + c1[i] * c1[i] + c2[i] * c2[i]);
+                        const double vsig = std::sqrt(cs[i] * cs[i] + B2 / rho[i]);
+                        aB[i] = physics::pm05_alpha_b(aold[i], dt_, h[i], rho[i], divb[i], curl,
+                                                      vsig, sw.alpha_min, sw.alpha_max);
+                    }
+                }
+            },
+            scene_.mhd->resistivity);
+    }
+    // Constant viscosity and conductivity for now; evolved switches add their rules here.
     double* alpha = p_.col(Field::alpha_visc);
     const double a0 = scene_.viscosity ? std::get<ViscosityConst>(*scene_.viscosity).alpha : 0.0;
     for (std::size_t i = block_begin(b); i < block_end(b); ++i)
@@ -361,8 +465,7 @@ template <class K>
 void Simulation<Dim>::forces_block(std::size_t b) {
     const auto in = hydro_inputs();
     std::array<double*, Dim> a;
-    for (int d = 0; d < Dim; ++d)
-        a[d] = p_.col(Field::acceleration, d);
+    for (int d = 0; d < Dim; ++d) a[d] = p_.col(Field::acceleration, d);
     double* dudt = p_.has(Field::dudt) ? p_.col(Field::dudt) : nullptr;
     double* vsig = p_.col(Field::vsig_max);
     auto loop = [&](auto adiabatic, auto conduction) {
@@ -371,52 +474,95 @@ void Simulation<Dim>::forces_block(std::size_t b) {
             const auto f =
                 physics::hydro_force<Dim, K, decltype(adiabatic)::value,
                                      decltype(conduction)::value>(i, nb.data(), nb.size(), in);
-            for (int d = 0; d < Dim; ++d)
-                a[d][i] = f.a[d];
+            for (int d = 0; d < Dim; ++d) a[d][i] = f.a[d];
             if constexpr (decltype(adiabatic)::value) dudt[i] = f.dudt;
             vsig[i] = f.vsig_max;
         }
     };
-    using T = std::true_type;
-    using Fa = std::false_type;
-    if (!scene_.adiabatic())
-        loop(Fa{}, Fa{});
-    else if (scene_.conductivity)
-        loop(T{}, T{});
-    else
-        loop(T{}, Fa{});
+    dispatch_eos_terms(loop);
+}
+
+template <int Dim>
+template <class K>
+void Simulation<Dim>::mhd_forces_block(std::size_t b) {
+    using F = Field;
+    auto in = hydro_inputs();
+    const auto mhd_in = mhd_inputs();
+    in.mhd = &mhd_in;
+    const auto& cfg = *scene_.mhd;
+    std::array<double*, 3> a, dB;
+    for (int d = 0; d < 3; ++d) {
+        a[d] = p_.col(F::acceleration, d);
+        dB[d] = p_.col(F::dBrho_dt, d);
+    }
+    double* dudt = p_.has(F::dudt) ? p_.col(F::dudt) : nullptr;
+    double* vsig = p_.col(F::vsig_max);
+    double* dpsi = p_.col(F::dpsi_dt);
+    const double* divb_sym = p_.col(F::div_B_sym);
+    const double* divb = p_.col(F::div_B);
+    const double* divv = p_.col(F::div_v);
+    const double* psi = p_.col(F::psi_ch_pred);
+    auto loop = [&](auto adiabatic, auto conduction) {
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+            const auto nb = lists_.of(i);
+            const auto f = physics::hydro_force<Dim, K, decltype(adiabatic)::value,
+                                                decltype(conduction)::value, true>(
+                i, nb.data(), nb.size(), in);
+            const double rho = in.rho[i];
+            double Bi[3], B2 = 0;
+            for (int c = 0; c < 3; ++c) Bi[c] = mhd_in.B[c][i], B2 += Bi[c] * Bi[c];
+            // Borve et al. (2001): remove the force along B from the non-zero div B.
+            const double fb = cfg.tensile_correction ? physics::borve_weight(in.P[i], B2) : 0.0;
+            for (int d = 0; d < 3; ++d) {
+                a[d][i] = f.a[d] - fb * Bi[d] * divb_sym[i] / rho;
+                dB[d][i] = f.dBrho_dt[d];
+            }
+            if constexpr (decltype(adiabatic)::value) dudt[i] = f.dudt;
+            vsig[i] = f.vsig_max;
+            // d(psi/c_h)/dt = -c_h div B - (psi/c_h)/tau - (psi/c_h) div v / 2, tau = h/(sigma c_h).
+            if (cfg.cleaning) {
+                const double ch = cfg.clean_factor * std::sqrt(in.cs[i] * in.cs[i] + B2 / rho);
+                dpsi[i] = -ch * divb[i] - psi[i] * cfg.sigma * ch / in.h[i] - 0.5 * psi[i] * divv[i];
+            } else {
+                dpsi[i] = 0.0;
+            }
+        }
+    };
+    dispatch_eos_terms(loop);
 }
 
 template <int Dim>
 void Simulation<Dim>::integrate_block(std::size_t b) {
     using F = Field;
     const double half = 0.5 * dt_;
+    // Closing kick: y = y_half + dt/2 dy/dt (reads start-of-step copies, so a
+    // repeated step gives the same result).
+    auto kick = [&](Field out, Field start, Field rate, int c) {
+        double* y = p_.col(out, c);
+        const double* y0 = p_.col(start, c);
+        const double* dy = p_.col(rate, c);
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i) y[i] = y0[i] + half * dy[i];
+    };
+    for (int d = 0; d < p_.velocity_components(); ++d)
+        kick(F::velocity, F::velocity_half, F::acceleration, d);
+    if (p_.has(F::internal_energy)) kick(F::internal_energy, F::internal_energy_half, F::dudt, 0);
+    if (mhd()) {
+        for (int c = 0; c < 3; ++c) kick(F::B_over_rho, F::B_over_rho_half, F::dBrho_dt, c);
+        kick(F::psi_ch, F::psi_ch_half, F::dpsi_dt, 0);
+    }
+    // Courant and force conditions (DESIGN section 4); cleaning is in vsig.
     const double* h = p_.col(F::smoothing_length);
     const double* vsig = p_.col(F::vsig_max);
-    std::vector<double> a2(block_end(b) - block_begin(b), 0.0);
-    for (int d = 0; d < Dim; ++d) {
-        const double* a = p_.col(F::acceleration, d);
-        const double* vh = p_.col(F::velocity_half, d);
-        double* v = p_.col(F::velocity, d);
-        for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
-            v[i] = vh[i] + half * a[i];
-            a2[i - block_begin(b)] += a[i] * a[i];
-        }
-    }
-    if (p_.has(F::internal_energy)) {
-        const double* uh = p_.col(F::internal_energy_half);
-        const double* dudt = p_.col(F::dudt);
-        double* u = p_.col(F::internal_energy);
-        for (std::size_t i = block_begin(b); i < block_end(b); ++i)
-            u[i] = uh[i] + half * dudt[i];
-    }
-    // Courant and force conditions (DESIGN section 4).
-    double dt = std::numeric_limits<double>::infinity();
     const auto& num = scene_.numerics;
+    double dt = std::numeric_limits<double>::infinity();
     for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+        double a2 = 0;
+        for (int d = 0; d < p_.velocity_components(); ++d) {
+            const double a = p_.col(F::acceleration, d)[i];
+            a2 += a * a;
+        }
         if (vsig[i] > 0) dt = std::min(dt, num.courant * h[i] / vsig[i]);
-        const double amag = std::sqrt(a2[i - block_begin(b)]);
-        if (amag > 0) dt = std::min(dt, num.force_factor * std::sqrt(h[i] / amag));
+        if (a2 > 0) dt = std::min(dt, num.force_factor * std::sqrt(h[i] / std::sqrt(a2)));
     }
     block_dt_[b] = dt;
 }
@@ -426,9 +572,10 @@ void Simulation<Dim>::diagnostics_block(std::size_t b) {
     GlobalSums<Dim> s;
     const double* m = p_.col(Field::mass);
     const double* u = p_.col_or_null(Field::internal_energy);
+    const int nv = p_.velocity_components();
     for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
         double v2 = 0;
-        for (int d = 0; d < Dim; ++d) {
+        for (int d = 0; d < nv; ++d) {
             const double v = p_.col(Field::velocity, d)[i];
             v2 += v * v;
             s.momentum[d] += m[i] * v;
@@ -436,6 +583,30 @@ void Simulation<Dim>::diagnostics_block(std::size_t b) {
         s.kinetic += 0.5 * m[i] * v2;
         if (u) s.thermal += m[i] * u[i];
     }
+    if (mhd()) {
+        const double* rho = p_.col(Field::density);
+        const double* h = p_.col(Field::smoothing_length);
+        const double* divb = p_.col(Field::div_B);
+        const double* psi = p_.col(Field::psi_ch);
+        const double* aB = p_.col(Field::alpha_B);
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+            double B2 = 0, vB = 0;
+            for (int c = 0; c < 3; ++c) {
+                const double Bc = rho[i] * p_.col(Field::B_over_rho, c)[i];
+                B2 += Bc * Bc;
+                vB += Bc * p_.col(Field::velocity, c)[i];
+            }
+            s.magnetic += 0.5 * m[i] * B2 / rho[i];
+            s.cross_helicity += m[i] * vB / rho[i];
+            s.psi_energy += 0.5 * m[i] * psi[i] * psi[i] / rho[i];
+            const double err = B2 > 0 ? h[i] * std::fabs(divb[i]) / std::sqrt(B2) : 0.0;
+            s.divb_error_sum += err;
+            s.divb_error_max = std::max(s.divb_error_max, err);
+            s.alpha_b_sum += aB[i];
+            s.alpha_b_max = std::max(s.alpha_b_max, aB[i]);
+        }
+    }
+    s.count = block_end(b) - block_begin(b);
     block_sums_[b] = s;
 }
 
@@ -445,7 +616,7 @@ void Simulation<Dim>::check_finite(std::size_t stage, std::size_t b) {
     Field bad_field = Field::position;
     graph_.stages()[stage].writes.for_each([&](Field f) {
         if (bad >= 0 || !p_.has(f)) return;
-        for (int c = 0; c < component_count<Dim>(f); ++c) {
+        for (int c = 0; c < p_.components(f); ++c) {
             const double* x = p_.col(f, c);
             for (std::size_t i = block_begin(b); i < block_end(b); ++i)
                 if (!std::isfinite(x[i])) {
@@ -516,10 +687,18 @@ void Simulation<Dim>::reduce_blocks() {
     GlobalSums<Dim> total;
     double dt = std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < block_sums_.size(); ++b) {
-        total.kinetic += block_sums_[b].kinetic;
-        total.thermal += block_sums_[b].thermal;
-        for (int d = 0; d < Dim; ++d)
-            total.momentum[d] += block_sums_[b].momentum[d];
+        const auto& s = block_sums_[b];
+        total.kinetic += s.kinetic;
+        total.thermal += s.thermal;
+        total.magnetic += s.magnetic;
+        for (int d = 0; d < 3; ++d) total.momentum[d] += s.momentum[d];
+        total.cross_helicity += s.cross_helicity;
+        total.psi_energy += s.psi_energy;
+        total.divb_error_sum += s.divb_error_sum;
+        total.divb_error_max = std::max(total.divb_error_max, s.divb_error_max);
+        total.alpha_b_sum += s.alpha_b_sum;
+        total.alpha_b_max = std::max(total.alpha_b_max, s.alpha_b_max);
+        total.count += s.count;
         dt = std::min(dt, block_dt_[b]);
         stats_.density_evaluations += block_density_evals_[b];
     }
@@ -530,7 +709,36 @@ void Simulation<Dim>::reduce_blocks() {
 template <int Dim>
 void Simulation<Dim>::initialise() {
     using F = Field;
-    for (int d = 0; d < Dim; ++d) {
+    dt_ = 0;
+    if (mhd()) {
+        // The scene gives B; the engine evolves B/rho, which needs rho first:
+        // one pass with B/rho = 0, then B/rho = B0/rho. Sorting reorders
+        // particles, so the initial field is matched by id.
+        std::unordered_map<std::int64_t, std::size_t> by_id;
+        for (std::size_t k = 0; k < p_.size(); ++k) by_id[p_.ids()[k]] = k;
+        std::array<std::vector<double>, 3> B0;
+        for (int c = 0; c < 3; ++c) {
+            B0[c].assign(p_.col(F::B, c), p_.col(F::B, c) + p_.size());
+            std::fill_n(p_.col(F::B_over_rho, c), p_.size(), 0.0);
+        }
+        initialise_state();
+        rebuild_neighbours();
+        run_graph();
+        const double* rho = p_.col(F::density);
+        for (std::size_t i = 0; i < p_.size(); ++i) {
+            const std::size_t k = by_id.at(p_.ids()[i]);
+            for (int c = 0; c < 3; ++c) p_.col(F::B_over_rho, c)[i] = B0[c][k] / rho[i];
+        }
+    }
+    initialise_state();
+    if (!lists_valid()) rebuild_neighbours();
+    run_graph();
+}
+
+template <int Dim>
+void Simulation<Dim>::initialise_state() {
+    using F = Field;
+    for (int d = 0; d < p_.velocity_components(); ++d) {
         const double* v = p_.col(F::velocity, d);
         std::copy(v, v + p_.size(), p_.col(F::velocity_half, d));
         std::copy(v, v + p_.size(), p_.col(F::velocity_pred, d));
@@ -540,9 +748,11 @@ void Simulation<Dim>::initialise() {
         std::copy(u, u + p_.size(), p_.col(F::internal_energy_half));
         std::copy(u, u + p_.size(), p_.col(F::internal_energy_pred));
     }
-    dt_ = 0;
-    rebuild_neighbours();
-    run_graph();
+    if (mhd())
+        for (Field f : {F::B_over_rho_half, F::B_over_rho_pred})
+            for (int c = 0; c < 3; ++c)
+                std::copy(p_.col(F::B_over_rho, c), p_.col(F::B_over_rho, c) + p_.size(),
+                          p_.col(f, c));
 }
 
 template <int Dim>
@@ -550,37 +760,46 @@ void Simulation<Dim>::drift(double dt) {
     using F = Field;
     const auto t0 = std::chrono::steady_clock::now();
     const double half = 0.5 * dt;
-    const std::size_t nb = graph_.block_count();
     const auto& box = scene_.box;
-    tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
+    // Opening kick y_half = y + dt/2 dy/dt and prediction y_pred = y_half + dt/2 dy/dt.
+    auto kick_predict = [&](std::size_t b, Field y, Field y_half, Field y_pred, Field rate, int c) {
+        const double* y0 = p_.col(y, c);
+        const double* dy = p_.col(rate, c);
+        double* yh = p_.col(y_half, c);
+        double* yp = p_.col(y_pred, c);
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
+            yh[i] = y0[i] + half * dy[i];
+            yp[i] = yh[i] + half * dy[i];
+        }
+    };
+    tbb::parallel_for(std::size_t(0), graph_.block_count(), [&](std::size_t b) {
+        for (int d = 0; d < p_.velocity_components(); ++d)
+            kick_predict(b, F::velocity, F::velocity_half, F::velocity_pred, F::acceleration, d);
         for (int d = 0; d < Dim; ++d) {
             double* x = p_.col(F::position, d);
-            const double* v = p_.col(F::velocity, d);
-            const double* a = p_.col(F::acceleration, d);
-            double* vh = p_.col(F::velocity_half, d);
-            double* vp = p_.col(F::velocity_pred, d);
+            const double* vh = p_.col(F::velocity_half, d);
             const double L = box.length(d);
             for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
-                vh[i] = v[i] + half * a[i];
                 double xn = x[i] + dt * vh[i];
                 if (box.periodic[d]) {
-                    if (xn >= box.hi[d])
-                        xn -= L;
-                    else if (xn < box.lo[d])
-                        xn += L;
+                    if (xn >= box.hi[d]) xn -= L;
+                    else if (xn < box.lo[d]) xn += L;
                 }
                 x[i] = xn;
-                vp[i] = vh[i] + half * a[i];
             }
         }
-        if (p_.has(F::internal_energy)) {
-            const double* u = p_.col(F::internal_energy);
-            const double* dudt = p_.col(F::dudt);
-            double* uh = p_.col(F::internal_energy_half);
-            double* up = p_.col(F::internal_energy_pred);
-            for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
-                uh[i] = u[i] + half * dudt[i];
-                up[i] = uh[i] + half * dudt[i];
+        if (p_.has(F::internal_energy))
+            kick_predict(b, F::internal_energy, F::internal_energy_half, F::internal_energy_pred,
+                         F::dudt, 0);
+        if (mhd()) {
+            for (int c = 0; c < 3; ++c)
+                kick_predict(b, F::B_over_rho, F::B_over_rho_half, F::B_over_rho_pred, F::dBrho_dt,
+                             c);
+            kick_predict(b, F::psi_ch, F::psi_ch_half, F::psi_ch_pred, F::dpsi_dt, 0);
+            if (p_.has(F::alpha_B_old)) {
+                const double* aB = p_.col(F::alpha_B);
+                std::copy(aB + block_begin(b), aB + block_end(b),
+                          p_.col(F::alpha_B_old) + block_begin(b));
             }
         }
     });

@@ -16,8 +16,10 @@
 #include "engine/step_graph.hpp"
 #include "engine/timers.hpp"
 #include "physics/hydro.hpp"
+#include "physics/mhd.hpp"
 
 #include <array>
+#include <type_traits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -32,9 +34,17 @@ struct NumericalError : std::runtime_error {
 
 template <int Dim>
 struct GlobalSums {
-    double kinetic = 0, thermal = 0;
-    std::array<double, Dim> momentum{};
-    double total() const { return kinetic + thermal; }
+    double kinetic = 0, thermal = 0, magnetic = 0;
+    std::array<double, 3> momentum{};
+    // MHD diagnostics (zero in hydro scenes).
+    double cross_helicity = 0; // sum m v.B / rho
+    double psi_energy = 0;     // sum m (psi/c_h)^2 / (2 rho)
+    double divb_error_sum = 0, divb_error_max = 0; // h |div B| / |B|
+    double alpha_b_sum = 0, alpha_b_max = 0;
+    std::size_t count = 0;
+    double total() const { return kinetic + thermal + magnetic; }
+    double divb_error_mean() const { return count ? divb_error_sum / double(count) : 0.0; }
+    double alpha_b_mean() const { return count ? alpha_b_sum / double(count) : 0.0; }
 };
 
 struct StepStats {
@@ -89,12 +99,26 @@ private:
     void density_block(std::size_t b);
     template <class K>
     void gradients_block(std::size_t b);
+    template <class K>
+    void magnetic_gradients_block(std::size_t b);
     void switches_block(std::size_t b);
     template <class K>
     void forces_block(std::size_t b);
+    template <class K>
+    void mhd_forces_block(std::size_t b);
     void integrate_block(std::size_t b);
+    // Calls loop(adiabatic, conduction) with std::true_type/false_type flags.
+    template <class Loop>
+    void dispatch_eos_terms(Loop&& loop) const {
+        if (!scene_.adiabatic()) loop(std::false_type{}, std::false_type{});
+        else if (scene_.conductivity) loop(std::true_type{}, std::true_type{});
+        else loop(std::true_type{}, std::false_type{});
+    }
     void diagnostics_block(std::size_t b);
     physics::HydroInputs<Dim> hydro_inputs() const;
+    physics::MhdInputs mhd_inputs() const;
+    bool mhd() const { return scene_.mhd.has_value(); }
+    void initialise_state(); // half-step and predicted copies of the evolved fields
     std::size_t block_begin(std::size_t b) const { return b * block_size_; }
     std::size_t block_end(std::size_t b) const {
         return std::min(p_.size(), (b + 1) * block_size_);

@@ -17,10 +17,25 @@
 
 namespace physics {
 
+// How the resistive signal speed is formed.
+enum class ResistiveSignal {
+    cross_velocity, // |v_ab x rhat| (Phantom)
+    fast_speed      // mean fast speed + |v_ab . rhat| (ndspmhd)
+};
+
+// Magnetic inputs, present only in MHD scenes. B always has three components.
+struct MhdInputs {
+    const double* B[3] = {};
+    const double* psi_ch = nullptr;  // psi / c_h (zeros when cleaning is off)
+    const double* alpha_B = nullptr; // resistivity parameter per particle
+    double clean_factor = 1.0;       // c_h = f sqrt(c_s^2 + v_A^2)
+    ResistiveSignal signal = ResistiveSignal::cross_velocity;
+};
+
 template <int Dim>
 struct HydroInputs {
     const double* x[Dim];
-    const double* v[Dim]; // predicted velocities at the force time
+    const double* v[3] = {}; // predicted velocities at the force time (3 in MHD)
     const double* m;
     const double* h;
     const double* rho;
@@ -32,6 +47,7 @@ struct HydroInputs {
     const double* alpha_u = nullptr; // conductivity parameter, if conduction is on
     double beta = 2.0;
     PeriodicWrap<Dim> wrap;
+    const MhdInputs* mhd = nullptr;
 };
 
 template <int Dim>
@@ -84,20 +100,31 @@ VelocityGradient<Dim> velocity_gradient(std::size_t i, const std::uint32_t* nbr,
 
 template <int Dim>
 struct HydroForce {
-    double a[Dim] = {};
+    double a[3] = {0, 0, 0}; // Dim components in hydro, 3 in MHD
     double dudt = 0;
-    double vsig_max = 0; // for the Courant condition
+    double vsig_max = 0;              // for the Courant condition
+    double dBrho_dt[3] = {0, 0, 0};   // d(B/rho)/dt, MHD only
 };
 
-// Momentum and energy equations, each side with its own h, Omega:
-//   dv_a/dt = -sum_b m_b [P_a/(Omega_a rho_a^2) F_a + P_b/(Omega_b rho_b^2) F_b] rhat + visc
-//   du_a/dt =  P_a/(Omega_a rho_a^2) sum_b m_b v_ab.rhat F_a + visc + cond
+// Momentum and energy equations, each side with its own h, Omega (DESIGN
+// section 4; Price 2012, JCP 231, 759):
+//   dv_a/dt = -sum_b m_b [P*_a/(Omega_a rho_a^2) F_a + P*_b/(Omega_b rho_b^2) F_b] rhat
+//             + sum_b m_b [B_a (B_a.rhat) F_a/(Omega_a rho_a^2) + B_b (B_b.rhat) F_b/(Omega_b rho_b^2)]
+//             + viscosity                         (P* = P + B^2/2 in MHD)
+//   du_a/dt =  P_a/(Omega_a rho_a^2) sum_b m_b v_ab.rhat F_a + viscous, conductive, resistive heating
+//   d(B/rho)_a/dt = -1/(Omega_a rho_a^2) sum_b m_b v_ab (B_a.rhat) F_a
+//             + resistivity - sum_b m_b [psi_a F_a/(Omega_a rho_a^2) + psi_b F_b/(Omega_b rho_b^2)] rhat
 // Viscosity (approaching pairs): q_a = -1/2 rho_a v_sig,a v_ab.rhat with
-// v_sig,a = alpha_a c_a - beta v_ab.rhat; conductivity on all pairs with
-// v_sig^u = sqrt(|P_a - P_b| / rho_bar) (Price 2008) and alpha_u averaged.
-template <int Dim, class K, bool Adiabatic, bool Conduction>
+// v_sig,a = alpha_a v_w,a - beta v_ab.rhat, v_w = sqrt(c_s^2 + v_A^2).
+// Conductivity on all pairs with v_sig^u = sqrt(|P_a - P_b| / rho_bar) (Price 2008).
+// Resistivity on all pairs: d(B/rho)_a/dt += C (B_a - B_b), du_a/dt -= C |B_a - B_b|^2 / 2 with
+// C = 1/2 alpha_B,ab v_sig^B m_b [F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)].
+// The Borve tensile correction uses div B_sym from the gradient stage and is
+// added by the caller (it is an own-particle term).
+template <int Dim, class K, bool Adiabatic, bool Conduction, bool Mhd = false>
 HydroForce<Dim> hydro_force(std::size_t i, const std::uint32_t* nbr, std::size_t nn,
                             const HydroInputs<Dim>& in) {
+    constexpr int VDim = Mhd ? 3 : Dim; // velocity components
     const double ha = in.h[i], hainv = 1.0 / ha;
     const double fnorm_a = K::template norm<Dim>() * ipow<Dim + 1>(hainv);
     const double rho_a = in.rho[i], omega_a = in.omega[i];
@@ -105,43 +132,63 @@ HydroForce<Dim> hydro_force(std::size_t i, const std::uint32_t* nbr, std::size_t
     const double ca = in.cs[i], alpha_a = in.alpha[i];
     const double beta = in.beta;
     const double rsupport = K::radius;
-    double ax = 0, ay = 0, az = 0, du_p = 0, du_visc = 0, du_cond = 0, vsig = ca;
-#pragma omp simd reduction(+ : ax, ay, az, du_p, du_visc, du_cond) reduction(max : vsig)
+    // Magnetic state of particle a (zeros in hydro).
+    double Ba[3] = {0, 0, 0}, B2a = 0, psi_a = 0, alphaB_a = 0, clean_f = 0;
+    const MhdInputs* mhd = in.mhd;
+    bool cross_signal = true;
+    if constexpr (Mhd) {
+        for (int c = 0; c < 3; ++c) Ba[c] = mhd->B[c][i], B2a += Ba[c] * Ba[c];
+        clean_f = mhd->clean_factor;
+        alphaB_a = mhd->alpha_B[i];
+        cross_signal = mhd->signal == ResistiveSignal::cross_velocity;
+    }
+    const double vwa = Mhd ? std::sqrt(ca * ca + B2a / rho_a) : ca;
+    if constexpr (Mhd) psi_a = clean_f * vwa * mhd->psi_ch[i];
+    const double Pstar_a = in.P[i] + 0.5 * B2a;
+
+    double ax = 0, ay = 0, az = 0, du_p = 0, du_visc = 0, du_cond = 0, du_res = 0, vsig = vwa;
+    double db0 = 0, db1 = 0, db2 = 0, dr0 = 0, dr1 = 0, dr2 = 0;
+#pragma omp simd reduction(+ : ax, ay, az, du_p, du_visc, du_cond, du_res, db0, db1, db2, dr0, dr1, \
+                               dr2) reduction(max : vsig)
     for (std::size_t k = 0; k < nn; ++k) {
         const std::uint32_t j = nbr[k];
-        double dx[Dim], dv[Dim], r2 = 0;
+        double dx[3] = {0, 0, 0}, dv[3] = {0, 0, 0}, r2 = 0;
         for (int d = 0; d < Dim; ++d) {
             dx[d] = in.wrap.apply(in.x[d][i] - in.x[d][j], d);
-            dv[d] = in.v[d][i] - in.v[d][j];
             r2 += dx[d] * dx[d];
         }
+        for (int d = 0; d < VDim; ++d) dv[d] = in.v[d][i] - in.v[d][j];
         const double r = std::sqrt(r2);
         const double rinv = r > 0 ? 1.0 / r : 0.0;
-        const double hb = in.h[j], hbinv = 1.0 / hb;
+        const double hbinv = 1.0 / in.h[j];
         const double qa = r * hainv, qb = r * hbinv;
         const bool in_a = qa < rsupport, in_b = qb < rsupport;
         const double Fa = in_a ? fnorm_a * K::template dshape<Dim>(qa) : 0.0;
-        const double Fb =
-            in_b ? K::template norm<Dim>() * ipow<Dim + 1>(hbinv) * K::template dshape<Dim>(qb)
-                 : 0.0;
+        const double Fb = in_b ? K::template norm<Dim>() * ipow<Dim + 1>(hbinv) *
+                                     K::template dshape<Dim>(qb)
+                               : 0.0;
         const double mb = (in_a || in_b) && r > 0 ? in.m[j] : 0.0;
         const double rho_b = in.rho[j], omega_b = in.omega[j];
         const double Fa_o = Fa / (omega_a * rho_a * rho_a);
         const double Fb_o = Fb / (omega_b * rho_b * rho_b);
         double vdotr = 0;
-        for (int d = 0; d < Dim; ++d)
-            vdotr += dv[d] * dx[d];
+        for (int d = 0; d < Dim; ++d) vdotr += dv[d] * dx[d];
         vdotr *= rinv;
+        const double cb = in.cs[j];
 
-        // Pressure.
-        double fr = -mb * (in.P[i] * Fa_o + in.P[j] * Fb_o);
+        double Bb[3] = {0, 0, 0}, B2b = 0;
+        if constexpr (Mhd)
+            for (int c = 0; c < 3; ++c) Bb[c] = mhd->B[c][j], B2b += Bb[c] * Bb[c];
+        const double vwb = Mhd ? std::sqrt(cb * cb + B2b / rho_b) : cb;
+
+        // Isotropic pressure (gas + magnetic).
+        double fr = -mb * (Pstar_a * Fa_o + (in.P[j] + 0.5 * B2b) * Fb_o);
         du_p += mb * vdotr * Fa;
 
         // Viscosity, approaching pairs only.
         const double approaching = vdotr < 0 ? 1.0 : 0.0;
-        const double cb = in.cs[j];
-        const double vsig_a = alpha_a * ca - beta * vdotr;
-        const double vsig_b = in.alpha[j] * cb - beta * vdotr;
+        const double vsig_a = alpha_a * vwa - beta * vdotr;
+        const double vsig_b = in.alpha[j] * vwb - beta * vdotr;
         const double qvisc_a = -0.5 * rho_a * vsig_a * vdotr * approaching;
         const double qvisc_b = -0.5 * rho_b * vsig_b * vdotr * approaching;
         fr -= mb * (qvisc_a * Fa_o + qvisc_b * Fb_o);
@@ -155,18 +202,64 @@ HydroForce<Dim> hydro_force(std::size_t i, const std::uint32_t* nbr, std::size_t
             du_cond += mb * alpha_u * vsig_u * (in.u[i] - in.u[j]) * Fbar / rho_bar;
         }
 
+        if constexpr (Mhd) {
+            // Cleaning: psi = c_h (psi/c_h), gradient conjugate to the difference div B.
+            const double psi_b = clean_f * vwb * mhd->psi_ch[j];
+            const double Ba_r = (Ba[0] * dx[0] + Ba[1] * dx[1] + Ba[2] * dx[2]) * rinv;
+            const double Bb_r = (Bb[0] * dx[0] + Bb[1] * dx[1] + Bb[2] * dx[2]) * rinv;
+            // Anisotropic Maxwell stress.
+            const double sa = mb * Ba_r * Fa_o, sb = mb * Bb_r * Fb_o;
+            ax += sa * Ba[0] + sb * Bb[0]; // all three components, in any dimension
+            ay += sa * Ba[1] + sb * Bb[1];
+            az += sa * Ba[2] + sb * Bb[2];
+            // Induction: -1/(Omega_a rho_a^2) m_b v_ab (B_a.rhat) F_a (normalised below).
+            const double ind = mb * Ba_r * Fa;
+            db0 += ind * dv[0];
+            db1 += ind * dv[1];
+            db2 += ind * dv[2];
+            // Cleaning term.
+            const double gpsi = -mb * (psi_a * Fa_o + psi_b * Fb_o) * rinv;
+            dr0 += gpsi * dx[0];
+            dr1 += gpsi * dx[1];
+            dr2 += gpsi * dx[2];
+            // Resistivity on all pairs.
+            double vsigB;
+            if (cross_signal) {
+                const double cx = dv[1] * dx[2] - dv[2] * dx[1];
+                const double cy = dv[2] * dx[0] - dv[0] * dx[2];
+                const double cz = dv[0] * dx[1] - dv[1] * dx[0];
+                vsigB = std::sqrt(cx * cx + cy * cy + cz * cz) * rinv;
+            } else {
+                vsigB = 0.5 * (vwa + vwb) + std::fabs(vdotr);
+            }
+            const double C = 0.25 * (alphaB_a + mhd->alpha_B[j]) * vsigB * mb * (Fa_o + Fb_o);
+            const double e0 = Ba[0] - Bb[0], e1 = Ba[1] - Bb[1], e2 = Ba[2] - Bb[2];
+            dr0 += C * e0;
+            dr1 += C * e1;
+            dr2 += C * e2;
+            du_res -= 0.5 * C * (e0 * e0 + e1 * e1 + e2 * e2);
+        }
+
         const double frr = fr * rinv;
         ax += frr * dx[0];
         if constexpr (Dim > 1) ay += frr * dx[1];
         if constexpr (Dim > 2) az += frr * dx[2];
-        const double vsig_pair = mb > 0 ? std::fmax(ca, cb) + beta * std::fmax(-vdotr, 0.0) : 0.0;
+        const double vsig_pair = mb > 0 ? std::fmax(vwa, vwb) + beta * std::fmax(-vdotr, 0.0) : 0.0;
         vsig = std::fmax(vsig, vsig_pair);
     }
     HydroForce<Dim> out;
     out.a[0] = ax;
-    if constexpr (Dim > 1) out.a[1] = ay;
-    if constexpr (Dim > 2) out.a[2] = az;
-    if constexpr (Adiabatic) out.dudt = Pa_term * du_p + du_visc + du_cond;
+    out.a[1] = ay;
+    out.a[2] = az;
+    if constexpr (Adiabatic) out.dudt = Pa_term * du_p + du_visc + du_cond + du_res;
+    if constexpr (Mhd) {
+        const double s = -1.0 / (omega_a * rho_a * rho_a);
+        out.dBrho_dt[0] = s * db0 + dr0;
+        out.dBrho_dt[1] = s * db1 + dr1;
+        out.dBrho_dt[2] = s * db2 + dr2;
+        // The cleaning wave moves at f v_w: keep it inside the Courant condition.
+        vsig = std::fmax(vsig, clean_f * vwa);
+    }
     out.vsig_max = vsig;
     return out;
 }

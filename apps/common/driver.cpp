@@ -39,6 +39,8 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
         ->check(CLI::IsMember({"graph", "barrier"}))
         ->capture_default_str();
     app.add_option("--trace", opt.trace, "write the task execution as Chrome trace JSON");
+    app.add_option("--graph-json", opt.graph_json,
+                   "write the step graph (stages, their fields, nodes and edges) as JSON");
     app.add_option("--n", opt.n, "resolution: " + n_meaning)
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
@@ -282,7 +284,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     // The graph time is what the table splits; prologue sweeps are in it too.
     const double wall = sim.timers().wall() + sim.timers().busy("drift") / threads +
                         sim.timers().busy("neighbours") / threads;
-    summary["timing"] = timing_table(sim, wall, threads, !opt_.quiet || true);
+    summary["timing"] = timing_table(sim, wall, threads, true);
     summary["wall_seconds"] = result.wall_seconds;
     summary["steps"] = sim.steps();
     summary["t_end"] = sim.time();
@@ -299,6 +301,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     write_energy_csv();
     io::write_text_atomic(opt_.out + "/summary.json", summary.dump(2));
     if (!opt_.trace.empty()) write_trace(opt_.trace, sim.timers());
+    if (!opt_.graph_json.empty()) io::write_text_atomic(opt_.graph_json, sim.graph().to_json());
     return result;
 }
 

@@ -24,6 +24,7 @@ struct CommonOptions {
     std::string kernel = "cubic";
     std::string schedule = "graph";
     std::string trace;
+    std::string graph_json; // nodes and edges of the step graph, for debugging
     int n = 64;
     double hfact = 0; // 0: the kernel's default
     double courant = 0.3;

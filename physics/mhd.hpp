@@ -1,0 +1,115 @@
+// Magnetic field gradients and the per-particle MHD helpers (DESIGN section 4,
+// code units with magnetic pressure B^2/2, v_A^2 = B^2/rho).
+//
+//   physics::MhdInputs mhd{...};
+//   auto g = physics::magnetic_gradient<2, physics::CubicSpline>(i, nbr, nn, hydro, mhd);
+//   double a = physics::tp13_alpha_b(h, g, B, alpha_min, alpha_max);
+#pragma once
+
+#include "physics/hydro.hpp"
+
+#include <cmath>
+
+namespace physics {
+
+// The gradient of B in the difference form (Tricco & Price 2013):
+//   dB^i/dx^j = -1/(Omega_a rho_a) sum_b m_b (B_a - B_b)^i d_j W_ab(h_a),
+// its trace (the difference div B used by cleaning), its curl, and the
+// symmetric div B used by the Borve et al. tensile correction:
+//   div B_sym = rho_a sum_b m_b [B_a/(Omega_a rho_a^2) . grad W(h_a) + B_b/(Omega_b rho_b^2) . grad W(h_b)].
+struct MagneticGradient {
+    double grad[3][3] = {}; // grad[i][j] = dB^i/dx^j (j < Dim)
+    double div_diff = 0, div_sym = 0;
+    double curl[3] = {};
+    double frobenius() const {
+        double s = 0;
+        for (const auto& row : grad)
+            for (double g : row) s += g * g;
+        return std::sqrt(s);
+    }
+};
+
+template <int Dim, class K>
+MagneticGradient magnetic_gradient(std::size_t i, const std::uint32_t* nbr, std::size_t nn,
+                                   const HydroInputs<Dim>& in) {
+    const MhdInputs& mhd = *in.mhd;
+    const double ha = in.h[i], hainv = 1.0 / ha;
+    const double fnorm_a = K::template norm<Dim>() * ipow<Dim + 1>(hainv);
+    const double rho_a = in.rho[i], omega_a = in.omega[i];
+    const double Ba[3] = {mhd.B[0][i], mhd.B[1][i], mhd.B[2][i]};
+    const double rsupport = K::radius;
+    double g00 = 0, g01 = 0, g02 = 0, g10 = 0, g11 = 0, g12 = 0, g20 = 0, g21 = 0, g22 = 0;
+    double sym_a = 0, sym_b = 0;
+#pragma omp simd reduction(+ : g00, g01, g02, g10, g11, g12, g20, g21, g22, sym_a, sym_b)
+    for (std::size_t k = 0; k < nn; ++k) {
+        const std::uint32_t j = nbr[k];
+        double dx[3] = {0, 0, 0}, r2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+            dx[d] = in.wrap.apply(in.x[d][i] - in.x[d][j], d);
+            r2 += dx[d] * dx[d];
+        }
+        const double r = std::sqrt(r2);
+        const double rinv = r > 0 ? 1.0 / r : 0.0;
+        const double hbinv = 1.0 / in.h[j];
+        const double qa = r * hainv, qb = r * hbinv;
+        const double mb = in.m[j];
+        // m_b F_a / r, so that m_b grad_a W_ab(h_a) = fa * dx.
+        const double fa = qa < rsupport ? mb * fnorm_a * K::template dshape<Dim>(qa) * rinv : 0.0;
+        const double fb = qb < rsupport ? mb * K::template norm<Dim>() * ipow<Dim + 1>(hbinv) *
+                                              K::template dshape<Dim>(qb) * rinv
+                                        : 0.0;
+        const double dB0 = Ba[0] - mhd.B[0][j], dB1 = Ba[1] - mhd.B[1][j],
+                     dB2 = Ba[2] - mhd.B[2][j];
+        g00 += fa * dB0 * dx[0];
+        g10 += fa * dB1 * dx[0];
+        g20 += fa * dB2 * dx[0];
+        g01 += fa * dB0 * dx[1];
+        g11 += fa * dB1 * dx[1];
+        g21 += fa * dB2 * dx[1];
+        g02 += fa * dB0 * dx[2];
+        g12 += fa * dB1 * dx[2];
+        g22 += fa * dB2 * dx[2];
+        const double Bb_dx = mhd.B[0][j] * dx[0] + mhd.B[1][j] * dx[1] + mhd.B[2][j] * dx[2];
+        const double Ba_dx = Ba[0] * dx[0] + Ba[1] * dx[1] + Ba[2] * dx[2];
+        sym_a += fa * Ba_dx;
+        sym_b += fb * Bb_dx / (in.omega[j] * in.rho[j] * in.rho[j]);
+    }
+    const double s = -1.0 / (omega_a * rho_a);
+    MagneticGradient g;
+    const double raw[3][3] = {{g00, g01, g02}, {g10, g11, g12}, {g20, g21, g22}};
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < Dim; ++b) g.grad[a][b] = s * raw[a][b];
+    g.div_diff = g.grad[0][0] + g.grad[1][1] + g.grad[2][2];
+    g.curl[0] = g.grad[2][1] - g.grad[1][2];
+    g.curl[1] = g.grad[0][2] - g.grad[2][0];
+    g.curl[2] = g.grad[1][0] - g.grad[0][1];
+    g.div_sym = rho_a * (sym_a / (omega_a * rho_a * rho_a) + sym_b);
+    return g;
+}
+
+// Tricco & Price (2013): alpha_B = h |grad B| / |B|, clipped to [min, max].
+// Scale free: no threshold on |B|; only |B| = 0 exactly falls back to min.
+inline double tp13_alpha_b(double h, double grad_b_norm, double b_norm, double alpha_min,
+                           double alpha_max) {
+    if (!(b_norm > 0)) return alpha_min;
+    return std::fmin(std::fmax(h * grad_b_norm / b_norm, alpha_min), alpha_max);
+}
+
+// Price & Monaghan (2005): d alpha_B/dt = max(|div B|, |curl B|)/sqrt(rho) - alpha_B/tau,
+// tau = h/(0.1 v_sig), integrated implicitly in the decay term over dt.
+inline double pm05_alpha_b(double alpha_old, double dt, double h, double rho, double div_b,
+                           double curl_b, double v_sig, double alpha_min, double alpha_max) {
+    const double source = std::fmax(std::fabs(div_b), curl_b) / std::sqrt(rho);
+    const double inv_tau = 0.1 * v_sig / h;
+    const double a = (alpha_old + dt * source) / (1.0 + dt * inv_tau);
+    return std::fmin(std::fmax(a, alpha_min), alpha_max);
+}
+
+// Borve et al. (2001) tensile correction weight: 1 for beta < 2, (10-beta)/8 up to 10, 0 above.
+inline double borve_weight(double P, double B2) {
+    if (!(B2 > 0)) return 0.0;
+    const double beta = 2.0 * P / B2;
+    return beta < 2.0 ? 1.0 : beta < 10.0 ? (10.0 - beta) / 8.0 : 0.0;
+}
+
+} // namespace physics
