@@ -56,7 +56,8 @@ target_include_directories(spmhd_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_
 target_link_libraries(spmhd_io PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json)
 
 # apps/common: the run driver shared by the thin apps (sits above engine and io).
-add_library(spmhd_driver apps/common/driver.cpp apps/common/app_main.cpp)
+add_library(spmhd_driver apps/common/driver.cpp apps/common/app_main.cpp apps/common/tube.cpp
+            apps/common/mhd_options.cpp)
 target_include_directories(spmhd_driver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spmhd_driver PUBLIC spmhd_engine spmhd_io)
 target_compile_definitions(spmhd_driver PRIVATE SPMHD_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
@@ -66,6 +67,10 @@ add_library(spmhd_sod apps/sod/sod.cpp)
 target_link_libraries(spmhd_sod PUBLIC spmhd_driver)
 add_executable(sph-sod apps/sod/main.cpp)
 target_link_libraries(sph-sod PRIVATE spmhd_sod)
+add_library(spmhd_brio_wu apps/brio_wu/brio_wu.cpp)
+target_link_libraries(spmhd_brio_wu PUBLIC spmhd_driver)
+add_executable(sph-brio-wu apps/brio_wu/main.cpp)
+target_link_libraries(sph-brio-wu PRIVATE spmhd_brio_wu)
 
 enable_testing()
 add_subdirectory(tests)

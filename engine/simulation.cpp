@@ -248,23 +248,20 @@ std::vector<Stage> Simulation<Dim>::make_stages() {
     std::visit(
         [&](auto kernel) {
             using K = decltype(kernel);
-            st.push_back({"density",
-                          dens_own,
-                          {F::position, F::mass},
-                          {F::smoothing_length, F::density, F::omega, F::pressure, F::sound_speed},
+            st.push_back({"density", dens_own, {F::position, F::mass}, dens_writes,
                           [this](std::size_t b) { density_block<K>(b); }});
             st.push_back({"gradients",
                           kinematics | FieldSet{F::smoothing_length, F::density, F::omega},
                           kinematics,
                           {F::div_v, F::curl_v},
                           [this](std::size_t b) { gradients_block<K>(b); }});
-            st.push_back({"switches",
-                          {F::div_v, F::curl_v, F::sound_speed, F::smoothing_length},
-                          {},
-                          switch_writes,
+            if (mhd())
+                st.push_back({"magnetic gradients", magnetic_halo, magnetic_halo,
+                              {F::div_B, F::div_B_sym, F::curl_B, F::grad_B_norm},
+                              [this](std::size_t b) { magnetic_gradients_block<K>(b); }});
+            st.push_back({"switches", switch_own, {}, switch_writes,
                           [this](std::size_t b) { switches_block(b); }});
-            st.push_back({"forces", force_halo, force_halo, force_writes,
-                          [this](std::size_t b) {
+            st.push_back({"forces", force_own, force_halo, force_writes, [this](std::size_t b) {
                               if (mhd()) mhd_forces_block<K>(b);
                               else forces_block<K>(b);
                           }});

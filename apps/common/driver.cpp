@@ -162,7 +162,7 @@ void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
                          {"Conductivity switch", sim.scene().conductivity ? "constant" : "off"}};
     auto vec3 = [&](Field f, bool shift) {
         std::vector<double> out(3 * n, 0.0);
-        for (int d = 0; d < Dim; ++d) {
+        for (int d = 0; d < p.components(f); ++d) {
             const double* x = p.col(f, d);
             // Coordinates relative to the box corner, as SWIFT writes them.
             const double origin = shift ? box.lo[d] : 0.0;
@@ -185,6 +185,18 @@ void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
     snap.add("Pressures", 1, scalar(Field::pressure));
     snap.add("ViscosityParameters", 1, scalar(Field::alpha_visc));
     if (p.has(Field::alpha_cond)) snap.add("ConductivityParameters", 1, scalar(Field::alpha_cond));
+    if (p.has(Field::B_over_rho)) {
+        // B at the full step: rho (B/rho).
+        std::vector<double> B(3 * n);
+        const double* rho = p.col(Field::density);
+        for (int c = 0; c < 3; ++c)
+            for (std::size_t i = 0; i < n; ++i) B[3 * i + c] = rho[i] * p.col(Field::B_over_rho, c)[i];
+        snap.add("MagneticFluxDensities", 3, std::move(B));
+        snap.add("DednerScalarsOverCleaningSpeeds", 1, scalar(Field::psi_ch));
+        snap.add("MagneticDivergences", 1, scalar(Field::div_B));
+        snap.add("ResistivityParameters", 1, scalar(Field::alpha_B));
+        snap.hydro_scheme["Resistivity switch"] = sim.scene().mhd ? "see Parameters" : "off";
+    }
     snap.add_ids("ParticleIDs", p.ids());
     io::write_snapshot(path, snap);
 }
@@ -197,14 +209,22 @@ void Run<Dim>::log_row(const engine::Simulation<Dim>& sim) {
     std::ostringstream os;
     os << std::setprecision(12) << sim.time() << ',' << sim.steps() << ',' << s.kinetic << ','
        << s.thermal << ',' << s.total();
-    for (int d = 0; d < 3; ++d)
-        os << ',' << (d < Dim ? s.momentum[d] : 0.0);
+    for (int d = 0; d < 3; ++d) os << ',' << s.momentum[d];
+    if (sim.scene().mhd)
+        os << ',' << s.magnetic << ',' << s.cross_helicity << ',' << s.divb_error_mean() << ','
+           << s.divb_error_max << ',' << s.alpha_b_mean() << ',' << s.alpha_b_max << ','
+           << s.psi_energy;
     energy_rows_.push_back(os.str());
+    mhd_columns_ = sim.scene().mhd.has_value();
 }
 
 template <int Dim>
 void Run<Dim>::write_energy_csv() const {
-    std::string text = "time,step,kinetic,thermal,total,momentum_x,momentum_y,momentum_z\n";
+    std::string text = "time,step,kinetic,thermal,total,momentum_x,momentum_y,momentum_z";
+    if (mhd_columns_)
+        text += ",magnetic,cross_helicity,divb_error_mean,divb_error_max,alpha_b_mean,alpha_b_max,"
+                "psi_energy";
+    text += "\n";
     for (const auto& r : energy_rows_)
         text += r + "\n";
     io::write_text_atomic(opt_.out + "/energy.csv", text);

@@ -64,6 +64,7 @@ private:
     std::string app_;
     std::map<std::string, std::string> parameters_;
     std::vector<std::string> energy_rows_;
+    bool mhd_columns_ = false;
 };
 
 extern template class Run<1>;

@@ -1,0 +1,68 @@
+#include "apps/common/mhd_options.hpp"
+
+#include <stdexcept>
+
+namespace apps {
+
+void add_mhd_options(CLI::App& app, MhdOptions& opt) {
+    app.add_option("--resistivity-switch", opt.resistivity_switch,
+                   "artificial resistivity: const (alpha_B = --alpha-b), pm05 (Price & Monaghan "
+                   "2005, evolved), tp13 (Tricco & Price 2013, h|grad B|/|B|)")
+        ->check(CLI::IsMember({"const", "pm05", "tp13"}))
+        ->capture_default_str();
+    app.add_option("--alpha-b", opt.alpha_b, "alpha_B of the constant switch")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_option("--alpha-b-min", opt.alpha_b_min, "lower clip of the evolved switches")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_option("--alpha-b-max", opt.alpha_b_max, "upper clip of the evolved switches")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_option("--resistive-signal", opt.resistive_signal,
+                   "v_sig^B: cross = |v_ab x rhat| (Phantom), fast = fast speed + |v_ab.rhat| "
+                   "(ndspmhd)")
+        ->check(CLI::IsMember({"cross", "fast"}))
+        ->capture_default_str();
+    app.add_flag("--no-cleaning", opt.no_cleaning, "turn divergence cleaning off");
+    app.add_option("--sigma", opt.sigma, "cleaning damping sigma (~1 in 3D, 0.2-0.3 in 2D)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_option("--clean-factor", opt.clean_factor, "c_h = f sqrt(c_s^2 + v_A^2)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_flag("--no-tensile-correction", opt.no_tensile_correction,
+                 "drop the Borve et al. (2001) tensile-instability correction");
+}
+
+engine::MhdConfig mhd_config_from(const MhdOptions& opt) {
+    if (opt.alpha_b_min > opt.alpha_b_max)
+        throw std::invalid_argument("--alpha-b-min (" + std::to_string(opt.alpha_b_min) +
+                                    ") must not exceed --alpha-b-max (" +
+                                    std::to_string(opt.alpha_b_max) + ")");
+    engine::MhdConfig cfg;
+    if (opt.resistivity_switch == "const") cfg.resistivity = engine::ResistivityConst{opt.alpha_b};
+    else if (opt.resistivity_switch == "pm05")
+        cfg.resistivity = engine::ResistivityPM05{opt.alpha_b_min, opt.alpha_b_max};
+    else cfg.resistivity = engine::ResistivityTP13{opt.alpha_b_min, opt.alpha_b_max};
+    cfg.signal = opt.resistive_signal == "fast" ? physics::ResistiveSignal::fast_speed
+                                                : physics::ResistiveSignal::cross_velocity;
+    cfg.cleaning = !opt.no_cleaning;
+    cfg.sigma = opt.sigma;
+    cfg.clean_factor = opt.clean_factor;
+    cfg.tensile_correction = !opt.no_tensile_correction;
+    return cfg;
+}
+
+std::string resistivity_name(const engine::MhdConfig& cfg) {
+    return std::visit(
+        [](const auto& s) -> std::string {
+            using S = std::decay_t<decltype(s)>;
+            if constexpr (std::is_same_v<S, engine::ResistivityConst>) return "const";
+            else if constexpr (std::is_same_v<S, engine::ResistivityPM05>) return "pm05";
+            else return "tp13";
+        },
+        cfg.resistivity);
+}
+
+} // namespace apps
