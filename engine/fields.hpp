@@ -39,13 +39,13 @@ enum class Field : int {
     B_over_rho_half,
     B_over_rho_pred,
     dBrho_dt,
-    B,           // B = rho (B/rho)_pred, set by the density stage
-    psi_ch,      // evolved psi / c_h
+    B,      // B = rho (B/rho)_pred, set by the density stage
+    psi_ch, // evolved psi / c_h
     psi_ch_half,
     psi_ch_pred,
     dpsi_dt,
-    div_B,       // difference form (cleaning, diagnostics)
-    div_B_sym,   // symmetric form (tensile correction)
+    div_B,     // difference form (cleaning, diagnostics)
+    div_B_sym, // symmetric form (tensile correction)
     curl_B,
     grad_B_norm, // Frobenius norm of dB^i/dx^j
     alpha_B,
@@ -108,11 +108,16 @@ constexpr std::string_view field_name(Field f) {
 template <int Dim>
 constexpr int component_count(Field f, int velocity_components = Dim) {
     switch (field_info[static_cast<std::size_t>(f)].shape) {
-    case Shape::scalar: return 1;
-    case Shape::vector: return Dim;
-    case Shape::velocity: return velocity_components;
-    case Shape::triple: return 3;
-    case Shape::curl: return Dim == 1 ? 0 : Dim == 2 ? 1 : 3;
+    case Shape::scalar:
+        return 1;
+    case Shape::vector:
+        return Dim;
+    case Shape::velocity:
+        return velocity_components;
+    case Shape::triple:
+        return 3;
+    case Shape::curl:
+        return Dim == 1 ? 0 : Dim == 2 ? 1 : 3;
     }
     return 1;
 }

@@ -53,9 +53,9 @@ using ResistivitySwitch = std::variant<ResistivityConst, ResistivityPM05, Resist
 struct MhdConfig {
     ResistivitySwitch resistivity = ResistivityTP13{};
     physics::ResistiveSignal signal = physics::ResistiveSignal::cross_velocity;
-    bool cleaning = true;      // constrained hyperbolic/parabolic cleaning (Tricco, Price & Bate 2016)
-    double sigma = 1.0;        // cleaning damping: ~1 in 3D, 0.2-0.3 in 2D
-    double clean_factor = 1.0; // c_h = f sqrt(c_s^2 + v_A^2)
+    bool cleaning = true; // constrained hyperbolic/parabolic cleaning (Tricco, Price & Bate 2016)
+    double sigma = 1.0;   // cleaning damping: ~1 in 3D, 0.2-0.3 in 2D
+    double clean_factor = 1.0;      // c_h = f sqrt(c_s^2 + v_A^2)
     bool tensile_correction = true; // Borve et al. 2001 with the beta ramp
 };
 

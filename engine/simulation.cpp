@@ -82,10 +82,10 @@ void Simulation<Dim>::allocate_fields() {
         p_.release(Field::internal_energy); // isothermal: no energy equation
     if (scene_.conductivity) p_.allocate(Field::alpha_cond);
     if (mhd()) {
-        for (Field f : {Field::B_over_rho, Field::B_over_rho_half, Field::B_over_rho_pred,
-                        Field::dBrho_dt, Field::B, Field::psi_ch, Field::psi_ch_half,
-                        Field::psi_ch_pred, Field::dpsi_dt, Field::div_B, Field::div_B_sym,
-                        Field::curl_B, Field::grad_B_norm, Field::alpha_B})
+        for (Field f :
+             {Field::B_over_rho, Field::B_over_rho_half, Field::B_over_rho_pred, Field::dBrho_dt,
+              Field::B, Field::psi_ch, Field::psi_ch_half, Field::psi_ch_pred, Field::dpsi_dt,
+              Field::div_B, Field::div_B_sym, Field::curl_B, Field::grad_B_norm, Field::alpha_B})
             p_.allocate(f);
         if (std::holds_alternative<ResistivityPM05>(scene_.mhd->resistivity))
             p_.allocate(Field::alpha_B_old);
@@ -227,8 +227,8 @@ std::vector<Stage> Simulation<Dim>::make_stages() {
     FieldSet force_own = force_halo;
     FieldSet diag_own{F::velocity, F::mass};
     if (adiabatic) diag_own.set(F::internal_energy);
-    const FieldSet magnetic_halo{F::position, F::mass, F::smoothing_length, F::density, F::omega,
-                                 F::B};
+    const FieldSet magnetic_halo{F::position, F::mass,  F::smoothing_length,
+                                 F::density,  F::omega, F::B};
     if (mhd()) {
         dens_own.set(F::B_over_rho_pred);
         dens_writes.set(F::B);
@@ -240,30 +240,37 @@ std::vector<Stage> Simulation<Dim>::make_stages() {
         force_writes = force_writes | FieldSet{F::dBrho_dt, F::dpsi_dt};
         kick_own = kick_own | FieldSet{F::B_over_rho_half, F::dBrho_dt, F::psi_ch_half, F::dpsi_dt};
         kick_writes = kick_writes | FieldSet{F::B_over_rho, F::psi_ch};
-        diag_own = diag_own | FieldSet{F::B_over_rho, F::psi_ch, F::density, F::div_B,
-                                       F::smoothing_length, F::alpha_B};
+        diag_own = diag_own | FieldSet{F::B_over_rho, F::psi_ch,           F::density,
+                                       F::div_B,      F::smoothing_length, F::alpha_B};
     }
 
     std::vector<Stage> st;
     std::visit(
         [&](auto kernel) {
             using K = decltype(kernel);
-            st.push_back({"density", dens_own, {F::position, F::mass}, dens_writes,
-                          [this](std::size_t b) { density_block<K>(b); }});
+            st.push_back(
+                {"density", dens_own, {F::position, F::mass}, dens_writes, [this](std::size_t b) {
+                     density_block<K>(b);
+                 }});
             st.push_back({"gradients",
                           kinematics | FieldSet{F::smoothing_length, F::density, F::omega},
                           kinematics,
                           {F::div_v, F::curl_v},
                           [this](std::size_t b) { gradients_block<K>(b); }});
             if (mhd())
-                st.push_back({"magnetic gradients", magnetic_halo, magnetic_halo,
+                st.push_back({"magnetic gradients",
+                              magnetic_halo,
+                              magnetic_halo,
                               {F::div_B, F::div_B_sym, F::curl_B, F::grad_B_norm},
                               [this](std::size_t b) { magnetic_gradients_block<K>(b); }});
-            st.push_back({"switches", switch_own, {}, switch_writes,
-                          [this](std::size_t b) { switches_block(b); }});
+            st.push_back({"switches", switch_own, {}, switch_writes, [this](std::size_t b) {
+                              switches_block(b);
+                          }});
             st.push_back({"forces", force_own, force_halo, force_writes, [this](std::size_t b) {
-                              if (mhd()) mhd_forces_block<K>(b);
-                              else forces_block<K>(b);
+                              if (mhd())
+                                  mhd_forces_block<K>(b);
+                              else
+                                  forces_block<K>(b);
                           }});
         },
         scene_.numerics.kernel);
@@ -285,8 +292,10 @@ template <int Dim>
 physics::HydroInputs<Dim> Simulation<Dim>::hydro_inputs() const {
     using F = Field;
     physics::HydroInputs<Dim> in;
-    for (int d = 0; d < Dim; ++d) in.x[d] = p_.col(F::position, d);
-    for (int d = 0; d < p_.velocity_components(); ++d) in.v[d] = p_.col(F::velocity_pred, d);
+    for (int d = 0; d < Dim; ++d)
+        in.x[d] = p_.col(F::position, d);
+    for (int d = 0; d < p_.velocity_components(); ++d)
+        in.v[d] = p_.col(F::velocity_pred, d);
     in.m = p_.col(F::mass);
     in.h = p_.col(F::smoothing_length);
     in.rho = p_.col(F::density);
@@ -304,7 +313,8 @@ physics::HydroInputs<Dim> Simulation<Dim>::hydro_inputs() const {
 template <int Dim>
 physics::MhdInputs Simulation<Dim>::mhd_inputs() const {
     physics::MhdInputs m;
-    for (int c = 0; c < 3; ++c) m.B[c] = p_.col(Field::B, c);
+    for (int c = 0; c < 3; ++c)
+        m.B[c] = p_.col(Field::B, c);
     m.psi_ch = p_.col(Field::psi_ch_pred);
     m.alpha_B = p_.col(Field::alpha_B);
     m.clean_factor = scene_.mhd->clean_factor;
@@ -364,7 +374,8 @@ void Simulation<Dim>::density_block(std::size_t b) {
         for (int c = 0; c < 3; ++c) {
             const double* brho = p_.col(F::B_over_rho_pred, c);
             double* B = p_.col(F::B, c);
-            for (std::size_t i = block_begin(b); i < block_end(b); ++i) B[i] = rho[i] * brho[i];
+            for (std::size_t i = block_begin(b); i < block_end(b); ++i)
+                B[i] = rho[i] * brho[i];
         }
     block_density_evals_[b] = evals;
     block_h_limited_[b] = limited;
@@ -400,14 +411,16 @@ void Simulation<Dim>::magnetic_gradients_block(std::size_t b) {
     double* divb_sym = p_.col(Field::div_B_sym);
     double* gradb = p_.col(Field::grad_B_norm);
     std::array<double*, 3> curl;
-    for (int c = 0; c < 3; ++c) curl[c] = p_.col(Field::curl_B, c);
+    for (int c = 0; c < 3; ++c)
+        curl[c] = p_.col(Field::curl_B, c);
     for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
         const auto nb = lists_.of(i);
         const auto g = physics::magnetic_gradient<Dim, K>(i, nb.data(), nb.size(), in);
         divb[i] = g.div_diff;
         divb_sym[i] = g.div_sym;
         gradb[i] = g.frobenius();
-        for (int c = 0; c < 3; ++c) curl[c][i] = g.curl[c];
+        for (int c = 0; c < 3; ++c)
+            curl[c][i] = g.curl[c];
     }
 }
 
@@ -420,7 +433,8 @@ void Simulation<Dim>::switches_block(std::size_t b) {
         const double* cs = p_.col(Field::sound_speed);
         const double* gradb = p_.col(Field::grad_B_norm);
         const double* divb = p_.col(Field::div_B);
-        const double *Bx = p_.col(Field::B, 0), *By = p_.col(Field::B, 1), *Bz = p_.col(Field::B, 2);
+        const double *Bx = p_.col(Field::B, 0), *By = p_.col(Field::B, 1),
+                     *Bz = p_.col(Field::B, 2);
         const double *c0 = p_.col(Field::curl_B, 0), *c1 = p_.col(Field::curl_B, 1),
                      *c2 = p_.col(Field::curl_B, 2);
         const double* aold = p_.col_or_null(Field::alpha_B_old);
@@ -429,7 +443,8 @@ void Simulation<Dim>::switches_block(std::size_t b) {
                 using S = std::decay_t<decltype(sw)>;
                 for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
                     const double B2 = Bx[i] * Bx[i] + By[i] * By[i] + Bz[i] * Bz[i];
-                    if constexpr (std::is_same_v<S, ResistivityConst>) aB[i] = sw.alpha_B;
+                    if constexpr (std::is_same_v<S, ResistivityConst>)
+                        aB[i] = sw.alpha_B;
                     else if constexpr (std::is_same_v<S, ResistivityTP13>)
                         aB[i] = physics::tp13_alpha_b(h[i], gradb[i], std::sqrt(B2), sw.alpha_min,
                                                       sw.alpha_max);
@@ -462,7 +477,8 @@ template <class K>
 void Simulation<Dim>::forces_block(std::size_t b) {
     const auto in = hydro_inputs();
     std::array<double*, Dim> a;
-    for (int d = 0; d < Dim; ++d) a[d] = p_.col(Field::acceleration, d);
+    for (int d = 0; d < Dim; ++d)
+        a[d] = p_.col(Field::acceleration, d);
     double* dudt = p_.has(Field::dudt) ? p_.col(Field::dudt) : nullptr;
     double* vsig = p_.col(Field::vsig_max);
     auto loop = [&](auto adiabatic, auto conduction) {
@@ -471,7 +487,8 @@ void Simulation<Dim>::forces_block(std::size_t b) {
             const auto f =
                 physics::hydro_force<Dim, K, decltype(adiabatic)::value,
                                      decltype(conduction)::value>(i, nb.data(), nb.size(), in);
-            for (int d = 0; d < Dim; ++d) a[d][i] = f.a[d];
+            for (int d = 0; d < Dim; ++d)
+                a[d][i] = f.a[d];
             if constexpr (decltype(adiabatic)::value) dudt[i] = f.dudt;
             vsig[i] = f.vsig_max;
         }
@@ -503,11 +520,12 @@ void Simulation<Dim>::mhd_forces_block(std::size_t b) {
         for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
             const auto nb = lists_.of(i);
             const auto f = physics::hydro_force<Dim, K, decltype(adiabatic)::value,
-                                                decltype(conduction)::value, true>(
-                i, nb.data(), nb.size(), in);
+                                                decltype(conduction)::value, true>(i, nb.data(),
+                                                                                   nb.size(), in);
             const double rho = in.rho[i];
             double Bi[3], B2 = 0;
-            for (int c = 0; c < 3; ++c) Bi[c] = mhd_in.B[c][i], B2 += Bi[c] * Bi[c];
+            for (int c = 0; c < 3; ++c)
+                Bi[c] = mhd_in.B[c][i], B2 += Bi[c] * Bi[c];
             // Borve et al. (2001): remove the force along B from the non-zero div B.
             const double fb = cfg.tensile_correction ? physics::borve_weight(in.P[i], B2) : 0.0;
             for (int d = 0; d < 3; ++d) {
@@ -516,10 +534,12 @@ void Simulation<Dim>::mhd_forces_block(std::size_t b) {
             }
             if constexpr (decltype(adiabatic)::value) dudt[i] = f.dudt;
             vsig[i] = f.vsig_max;
-            // d(psi/c_h)/dt = -c_h div B - (psi/c_h)/tau - (psi/c_h) div v / 2, tau = h/(sigma c_h).
+            // d(psi/c_h)/dt = -c_h div B - (psi/c_h)/tau - (psi/c_h) div v / 2, tau = h/(sigma
+            // c_h).
             if (cfg.cleaning) {
                 const double ch = cfg.clean_factor * std::sqrt(in.cs[i] * in.cs[i] + B2 / rho);
-                dpsi[i] = -ch * divb[i] - psi[i] * cfg.sigma * ch / in.h[i] - 0.5 * psi[i] * divv[i];
+                dpsi[i] =
+                    -ch * divb[i] - psi[i] * cfg.sigma * ch / in.h[i] - 0.5 * psi[i] * divv[i];
             } else {
                 dpsi[i] = 0.0;
             }
@@ -538,13 +558,15 @@ void Simulation<Dim>::integrate_block(std::size_t b) {
         double* y = p_.col(out, c);
         const double* y0 = p_.col(start, c);
         const double* dy = p_.col(rate, c);
-        for (std::size_t i = block_begin(b); i < block_end(b); ++i) y[i] = y0[i] + half * dy[i];
+        for (std::size_t i = block_begin(b); i < block_end(b); ++i)
+            y[i] = y0[i] + half * dy[i];
     };
     for (int d = 0; d < p_.velocity_components(); ++d)
         kick(F::velocity, F::velocity_half, F::acceleration, d);
     if (p_.has(F::internal_energy)) kick(F::internal_energy, F::internal_energy_half, F::dudt, 0);
     if (mhd()) {
-        for (int c = 0; c < 3; ++c) kick(F::B_over_rho, F::B_over_rho_half, F::dBrho_dt, c);
+        for (int c = 0; c < 3; ++c)
+            kick(F::B_over_rho, F::B_over_rho_half, F::dBrho_dt, c);
         kick(F::psi_ch, F::psi_ch_half, F::dpsi_dt, 0);
     }
     // Courant and force conditions (DESIGN section 4); cleaning is in vsig.
@@ -688,7 +710,8 @@ void Simulation<Dim>::reduce_blocks() {
         total.kinetic += s.kinetic;
         total.thermal += s.thermal;
         total.magnetic += s.magnetic;
-        for (int d = 0; d < 3; ++d) total.momentum[d] += s.momentum[d];
+        for (int d = 0; d < 3; ++d)
+            total.momentum[d] += s.momentum[d];
         total.cross_helicity += s.cross_helicity;
         total.psi_energy += s.psi_energy;
         total.divb_error_sum += s.divb_error_sum;
@@ -712,7 +735,8 @@ void Simulation<Dim>::initialise() {
         // one pass with B/rho = 0, then B/rho = B0/rho. Sorting reorders
         // particles, so the initial field is matched by id.
         std::unordered_map<std::int64_t, std::size_t> by_id;
-        for (std::size_t k = 0; k < p_.size(); ++k) by_id[p_.ids()[k]] = k;
+        for (std::size_t k = 0; k < p_.size(); ++k)
+            by_id[p_.ids()[k]] = k;
         std::array<std::vector<double>, 3> B0;
         for (int c = 0; c < 3; ++c) {
             B0[c].assign(p_.col(F::B, c), p_.col(F::B, c) + p_.size());
@@ -724,7 +748,8 @@ void Simulation<Dim>::initialise() {
         const double* rho = p_.col(F::density);
         for (std::size_t i = 0; i < p_.size(); ++i) {
             const std::size_t k = by_id.at(p_.ids()[i]);
-            for (int c = 0; c < 3; ++c) p_.col(F::B_over_rho, c)[i] = B0[c][k] / rho[i];
+            for (int c = 0; c < 3; ++c)
+                p_.col(F::B_over_rho, c)[i] = B0[c][k] / rho[i];
         }
     }
     initialise_state();
@@ -745,11 +770,14 @@ void Simulation<Dim>::initialise_state() {
         std::copy(u, u + p_.size(), p_.col(F::internal_energy_half));
         std::copy(u, u + p_.size(), p_.col(F::internal_energy_pred));
     }
-    if (mhd())
+    if (mhd()) {
         for (Field f : {F::B_over_rho_half, F::B_over_rho_pred})
             for (int c = 0; c < 3; ++c)
                 std::copy(p_.col(F::B_over_rho, c), p_.col(F::B_over_rho, c) + p_.size(),
                           p_.col(f, c));
+        for (Field f : {F::psi_ch_half, F::psi_ch_pred})
+            std::copy(p_.col(F::psi_ch), p_.col(F::psi_ch) + p_.size(), p_.col(f));
+    }
 }
 
 template <int Dim>
@@ -779,8 +807,10 @@ void Simulation<Dim>::drift(double dt) {
             for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
                 double xn = x[i] + dt * vh[i];
                 if (box.periodic[d]) {
-                    if (xn >= box.hi[d]) xn -= L;
-                    else if (xn < box.lo[d]) xn += L;
+                    if (xn >= box.hi[d])
+                        xn -= L;
+                    else if (xn < box.lo[d])
+                        xn += L;
                 }
                 x[i] = xn;
             }

@@ -19,10 +19,10 @@
 #include "physics/mhd.hpp"
 
 #include <array>
-#include <type_traits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace engine {
@@ -37,8 +37,8 @@ struct GlobalSums {
     double kinetic = 0, thermal = 0, magnetic = 0;
     std::array<double, 3> momentum{};
     // MHD diagnostics (zero in hydro scenes).
-    double cross_helicity = 0; // sum m v.B / rho
-    double psi_energy = 0;     // sum m (psi/c_h)^2 / (2 rho)
+    double cross_helicity = 0;                     // sum m v.B / rho
+    double psi_energy = 0;                         // sum m (psi/c_h)^2 / (2 rho)
     double divb_error_sum = 0, divb_error_max = 0; // h |div B| / |B|
     double alpha_b_sum = 0, alpha_b_max = 0;
     std::size_t count = 0;
@@ -110,9 +110,12 @@ private:
     // Calls loop(adiabatic, conduction) with std::true_type/false_type flags.
     template <class Loop>
     void dispatch_eos_terms(Loop&& loop) const {
-        if (!scene_.adiabatic()) loop(std::false_type{}, std::false_type{});
-        else if (scene_.conductivity) loop(std::true_type{}, std::true_type{});
-        else loop(std::true_type{}, std::false_type{});
+        if (!scene_.adiabatic())
+            loop(std::false_type{}, std::false_type{});
+        else if (scene_.conductivity)
+            loop(std::true_type{}, std::true_type{});
+        else
+            loop(std::true_type{}, std::false_type{});
     }
     void diagnostics_block(std::size_t b);
     physics::HydroInputs<Dim> hydro_inputs() const;

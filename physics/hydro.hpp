@@ -102,18 +102,20 @@ template <int Dim>
 struct HydroForce {
     double a[3] = {0, 0, 0}; // Dim components in hydro, 3 in MHD
     double dudt = 0;
-    double vsig_max = 0;              // for the Courant condition
-    double dBrho_dt[3] = {0, 0, 0};   // d(B/rho)/dt, MHD only
+    double vsig_max = 0;            // for the Courant condition
+    double dBrho_dt[3] = {0, 0, 0}; // d(B/rho)/dt, MHD only
 };
 
 // Momentum and energy equations, each side with its own h, Omega (DESIGN
 // section 4; Price 2012, JCP 231, 759):
 //   dv_a/dt = -sum_b m_b [P*_a/(Omega_a rho_a^2) F_a + P*_b/(Omega_b rho_b^2) F_b] rhat
-//             + sum_b m_b [B_a (B_a.rhat) F_a/(Omega_a rho_a^2) + B_b (B_b.rhat) F_b/(Omega_b rho_b^2)]
+//             + sum_b m_b [B_a (B_a.rhat) F_a/(Omega_a rho_a^2) + B_b (B_b.rhat) F_b/(Omega_b
+//             rho_b^2)]
 //             + viscosity                         (P* = P + B^2/2 in MHD)
-//   du_a/dt =  P_a/(Omega_a rho_a^2) sum_b m_b v_ab.rhat F_a + viscous, conductive, resistive heating
-//   d(B/rho)_a/dt = -1/(Omega_a rho_a^2) sum_b m_b v_ab (B_a.rhat) F_a
-//             + resistivity - sum_b m_b [psi_a F_a/(Omega_a rho_a^2) + psi_b F_b/(Omega_b rho_b^2)] rhat
+//   du_a/dt =  P_a/(Omega_a rho_a^2) sum_b m_b v_ab.rhat F_a + viscous, conductive, resistive
+//   heating d(B/rho)_a/dt = -1/(Omega_a rho_a^2) sum_b m_b v_ab (B_a.rhat) F_a
+//             + resistivity - sum_b m_b [psi_a F_a/(Omega_a rho_a^2) + psi_b F_b/(Omega_b rho_b^2)]
+//             rhat
 // Viscosity (approaching pairs): q_a = -1/2 rho_a v_sig,a v_ab.rhat with
 // v_sig,a = alpha_a v_w,a - beta v_ab.rhat, v_w = sqrt(c_s^2 + v_A^2).
 // Conductivity on all pairs with v_sig^u = sqrt(|P_a - P_b| / rho_bar) (Price 2008).
@@ -137,7 +139,8 @@ HydroForce<Dim> hydro_force(std::size_t i, const std::uint32_t* nbr, std::size_t
     const MhdInputs* mhd = in.mhd;
     bool cross_signal = true;
     if constexpr (Mhd) {
-        for (int c = 0; c < 3; ++c) Ba[c] = mhd->B[c][i], B2a += Ba[c] * Ba[c];
+        for (int c = 0; c < 3; ++c)
+            Ba[c] = mhd->B[c][i], B2a += Ba[c] * Ba[c];
         clean_f = mhd->clean_factor;
         alphaB_a = mhd->alpha_B[i];
         cross_signal = mhd->signal == ResistiveSignal::cross_velocity;
@@ -157,28 +160,31 @@ HydroForce<Dim> hydro_force(std::size_t i, const std::uint32_t* nbr, std::size_t
             dx[d] = in.wrap.apply(in.x[d][i] - in.x[d][j], d);
             r2 += dx[d] * dx[d];
         }
-        for (int d = 0; d < VDim; ++d) dv[d] = in.v[d][i] - in.v[d][j];
+        for (int d = 0; d < VDim; ++d)
+            dv[d] = in.v[d][i] - in.v[d][j];
         const double r = std::sqrt(r2);
         const double rinv = r > 0 ? 1.0 / r : 0.0;
         const double hbinv = 1.0 / in.h[j];
         const double qa = r * hainv, qb = r * hbinv;
         const bool in_a = qa < rsupport, in_b = qb < rsupport;
         const double Fa = in_a ? fnorm_a * K::template dshape<Dim>(qa) : 0.0;
-        const double Fb = in_b ? K::template norm<Dim>() * ipow<Dim + 1>(hbinv) *
-                                     K::template dshape<Dim>(qb)
-                               : 0.0;
+        const double Fb =
+            in_b ? K::template norm<Dim>() * ipow<Dim + 1>(hbinv) * K::template dshape<Dim>(qb)
+                 : 0.0;
         const double mb = (in_a || in_b) && r > 0 ? in.m[j] : 0.0;
         const double rho_b = in.rho[j], omega_b = in.omega[j];
         const double Fa_o = Fa / (omega_a * rho_a * rho_a);
         const double Fb_o = Fb / (omega_b * rho_b * rho_b);
         double vdotr = 0;
-        for (int d = 0; d < Dim; ++d) vdotr += dv[d] * dx[d];
+        for (int d = 0; d < Dim; ++d)
+            vdotr += dv[d] * dx[d];
         vdotr *= rinv;
         const double cb = in.cs[j];
 
         double Bb[3] = {0, 0, 0}, B2b = 0;
         if constexpr (Mhd)
-            for (int c = 0; c < 3; ++c) Bb[c] = mhd->B[c][j], B2b += Bb[c] * Bb[c];
+            for (int c = 0; c < 3; ++c)
+                Bb[c] = mhd->B[c][j], B2b += Bb[c] * Bb[c];
         const double vwb = Mhd ? std::sqrt(cb * cb + B2b / rho_b) : cb;
 
         // Isotropic pressure (gas + magnetic).

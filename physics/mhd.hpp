@@ -16,7 +16,8 @@ namespace physics {
 //   dB^i/dx^j = -1/(Omega_a rho_a) sum_b m_b (B_a - B_b)^i d_j W_ab(h_a),
 // its trace (the difference div B used by cleaning), its curl, and the
 // symmetric div B used by the Borve et al. tensile correction:
-//   div B_sym = rho_a sum_b m_b [B_a/(Omega_a rho_a^2) . grad W(h_a) + B_b/(Omega_b rho_b^2) . grad W(h_b)].
+//   div B_sym = rho_a sum_b m_b [B_a/(Omega_a rho_a^2) . grad W(h_a) + B_b/(Omega_b rho_b^2) . grad
+//   W(h_b)].
 struct MagneticGradient {
     double grad[3][3] = {}; // grad[i][j] = dB^i/dx^j (j < Dim)
     double div_diff = 0, div_sym = 0;
@@ -24,7 +25,8 @@ struct MagneticGradient {
     double frobenius() const {
         double s = 0;
         for (const auto& row : grad)
-            for (double g : row) s += g * g;
+            for (double g : row)
+                s += g * g;
         return std::sqrt(s);
     }
 };
@@ -78,7 +80,8 @@ MagneticGradient magnetic_gradient(std::size_t i, const std::uint32_t* nbr, std:
     MagneticGradient g;
     const double raw[3][3] = {{g00, g01, g02}, {g10, g11, g12}, {g20, g21, g22}};
     for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < Dim; ++b) g.grad[a][b] = s * raw[a][b];
+        for (int b = 0; b < Dim; ++b)
+            g.grad[a][b] = s * raw[a][b];
     g.div_diff = g.grad[0][0] + g.grad[1][1] + g.grad[2][2];
     g.curl[0] = g.grad[2][1] - g.grad[1][2];
     g.curl[1] = g.grad[0][2] - g.grad[2][0];

@@ -190,7 +190,8 @@ void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
         std::vector<double> B(3 * n);
         const double* rho = p.col(Field::density);
         for (int c = 0; c < 3; ++c)
-            for (std::size_t i = 0; i < n; ++i) B[3 * i + c] = rho[i] * p.col(Field::B_over_rho, c)[i];
+            for (std::size_t i = 0; i < n; ++i)
+                B[3 * i + c] = rho[i] * p.col(Field::B_over_rho, c)[i];
         snap.add("MagneticFluxDensities", 3, std::move(B));
         snap.add("DednerScalarsOverCleaningSpeeds", 1, scalar(Field::psi_ch));
         snap.add("MagneticDivergences", 1, scalar(Field::div_B));
@@ -209,7 +210,8 @@ void Run<Dim>::log_row(const engine::Simulation<Dim>& sim) {
     std::ostringstream os;
     os << std::setprecision(12) << sim.time() << ',' << sim.steps() << ',' << s.kinetic << ','
        << s.thermal << ',' << s.total();
-    for (int d = 0; d < 3; ++d) os << ',' << s.momentum[d];
+    for (int d = 0; d < 3; ++d)
+        os << ',' << s.momentum[d];
     if (sim.scene().mhd)
         os << ',' << s.magnetic << ',' << s.cross_helicity << ',' << s.divb_error_mean() << ','
            << s.divb_error_max << ',' << s.alpha_b_mean() << ',' << s.alpha_b_max << ','

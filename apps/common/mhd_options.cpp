@@ -41,10 +41,12 @@ engine::MhdConfig mhd_config_from(const MhdOptions& opt) {
                                     ") must not exceed --alpha-b-max (" +
                                     std::to_string(opt.alpha_b_max) + ")");
     engine::MhdConfig cfg;
-    if (opt.resistivity_switch == "const") cfg.resistivity = engine::ResistivityConst{opt.alpha_b};
+    if (opt.resistivity_switch == "const")
+        cfg.resistivity = engine::ResistivityConst{opt.alpha_b};
     else if (opt.resistivity_switch == "pm05")
         cfg.resistivity = engine::ResistivityPM05{opt.alpha_b_min, opt.alpha_b_max};
-    else cfg.resistivity = engine::ResistivityTP13{opt.alpha_b_min, opt.alpha_b_max};
+    else
+        cfg.resistivity = engine::ResistivityTP13{opt.alpha_b_min, opt.alpha_b_max};
     cfg.signal = opt.resistive_signal == "fast" ? physics::ResistiveSignal::fast_speed
                                                 : physics::ResistiveSignal::cross_velocity;
     cfg.cleaning = !opt.no_cleaning;
@@ -58,9 +60,12 @@ std::string resistivity_name(const engine::MhdConfig& cfg) {
     return std::visit(
         [](const auto& s) -> std::string {
             using S = std::decay_t<decltype(s)>;
-            if constexpr (std::is_same_v<S, engine::ResistivityConst>) return "const";
-            else if constexpr (std::is_same_v<S, engine::ResistivityPM05>) return "pm05";
-            else return "tp13";
+            if constexpr (std::is_same_v<S, engine::ResistivityConst>)
+                return "const";
+            else if constexpr (std::is_same_v<S, engine::ResistivityPM05>)
+                return "pm05";
+            else
+                return "tp13";
         },
         cfg.resistivity);
 }

@@ -20,16 +20,19 @@ engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bo
         throw std::invalid_argument("tube: the density ratio must be a whole number for equal "
                                     "masses on a lattice");
     if (n <= 0 || n % (2 * ratio) != 0)
-        throw std::invalid_argument("--n: " + std::to_string(n) + " must be a positive multiple of " +
-                                    std::to_string(2 * ratio) +
+        throw std::invalid_argument("--n: " + std::to_string(n) +
+                                    " must be a positive multiple of " + std::to_string(2 * ratio) +
                                     " (equal-mass particles on both sides)");
     const double dx = 1.0 / n, m = cfg.left.rho * dx;
     std::vector<double> x;
-    for (int k = 0; k < n / 2; ++k) x.push_back(-0.5 + (k + 0.5) * dx);
-    for (int k = 0; k < n / ratio; ++k) x.push_back((k + 0.5) * dx * ratio);
-    for (int k = 0; k < n / 2; ++k) x.push_back(1.0 + (k + 0.5) * dx);
-    engine::FieldSet fields{Field::position, Field::velocity, Field::mass,
-                            Field::smoothing_length, Field::internal_energy};
+    for (int k = 0; k < n / 2; ++k)
+        x.push_back(-0.5 + (k + 0.5) * dx);
+    for (int k = 0; k < n / ratio; ++k)
+        x.push_back((k + 0.5) * dx * ratio);
+    for (int k = 0; k < n / 2; ++k)
+        x.push_back(1.0 + (k + 0.5) * dx);
+    engine::FieldSet fields{Field::position, Field::velocity, Field::mass, Field::smoothing_length,
+                            Field::internal_energy};
     if (mhd) fields.set(Field::B);
     engine::Particles<1> p(x.size(), fields);
     if (mhd) p.set_velocity_components(3);
@@ -40,9 +43,11 @@ engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bo
         p.col(Field::mass)[i] = m;
         p.col(Field::internal_energy)[i] = s.P / ((cfg.gamma - 1.0) * s.rho);
         p.col(Field::smoothing_length)[i] = hfact * m / s.rho;
-        for (int c = 0; c < p.velocity_components(); ++c) p.col(Field::velocity, c)[i] = s.v[c];
+        for (int c = 0; c < p.velocity_components(); ++c)
+            p.col(Field::velocity, c)[i] = s.v[c];
         if (mhd)
-            for (int c = 0; c < 3; ++c) p.col(Field::B, c)[i] = s.B[c];
+            for (int c = 0; c < 3; ++c)
+                p.col(Field::B, c)[i] = s.B[c];
     }
     return p;
 }
@@ -63,13 +68,15 @@ void write_tube_csv(const std::string& path, const engine::Particles<1>& p,
     std::ostringstream os;
     os.precision(10);
     os << "x";
-    for (const auto& c : cols) os << "," << c.first;
+    for (const auto& c : cols)
+        os << "," << c.first;
     os << "\n";
     const double* x = p.col(Field::position);
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (x[i] < -0.5 || x[i] > 0.5) continue;
         os << x[i];
-        for (const auto& c : cols) os << "," << p.col(c.second.first, c.second.second)[i];
+        for (const auto& c : cols)
+            os << "," << p.col(c.second.first, c.second.second)[i];
         os << "\n";
     }
     io::write_text_atomic(path, os.str());

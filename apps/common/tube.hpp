@@ -10,8 +10,8 @@
 //   engine::Particles<1> p = apps::make_tube_1d(cfg, 800, 1.2, /*mhd=*/true);
 #pragma once
 
-#include "engine/particles.hpp"
 #include "engine/neighbours.hpp"
+#include "engine/particles.hpp"
 
 #include <array>
 #include <string>
@@ -29,7 +29,9 @@ struct TubeConfig {
     double gamma = 1.4;
 };
 
-inline engine::Box<1> tube_box_1d() { return {{-0.5}, {1.5}, {true}}; }
+inline engine::Box<1> tube_box_1d() {
+    return {{-0.5}, {1.5}, {true}};
+}
 
 // n: particles per unit length in the left state. Throws std::invalid_argument
 // naming --n or --gamma when the setup is impossible.

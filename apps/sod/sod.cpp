@@ -1,5 +1,6 @@
 #include "apps/sod/sod.hpp"
 
+#include "apps/common/tube.hpp"
 #include "io/atomic_file.hpp"
 #include "physics/exact/riemann.hpp"
 
@@ -55,7 +56,7 @@ const engine::FieldSet initial_fields{Field::position, Field::velocity, Field::m
 
 template <>
 engine::Box<1> tube_box<1>(const SodConfig&) {
-    return {{-0.5}, {1.5}, {true}};
+    return tube_box_1d();
 }
 
 template <>
@@ -66,20 +67,11 @@ engine::Box<3> tube_box<3>(const SodConfig& cfg) {
 }
 
 engine::Particles<1> make_tube_1d(const SodConfig& cfg, double hfact) {
-    const int ratio = spacing_ratio(cfg, 1);
-    check(cfg, 2 * ratio);
-    const double dx = 1.0 / cfg.n, m = cfg.rho_left * dx;
-    std::vector<double> x;
-    for (int k = 0; k < cfg.n / 2; ++k)
-        x.push_back(-0.5 + (k + 0.5) * dx);
-    for (int k = 0; k < cfg.n / ratio; ++k)
-        x.push_back((k + 0.5) * dx * ratio);
-    for (int k = 0; k < cfg.n / 2; ++k)
-        x.push_back(1.0 + (k + 0.5) * dx);
-    engine::Particles<1> p(x.size(), initial_fields);
-    std::copy(x.begin(), x.end(), p.col(Field::position));
-    fill_thermal(p, cfg, hfact, m);
-    return p;
+    TubeConfig tube;
+    tube.left = {cfg.rho_left, cfg.p_left, {}, {}};
+    tube.right = {cfg.rho_right, cfg.p_right, {}, {}};
+    tube.gamma = cfg.gamma;
+    return apps::make_tube_1d(tube, cfg.n, hfact, false);
 }
 
 engine::Particles<3> make_tube_3d(const SodConfig& cfg, double hfact) {

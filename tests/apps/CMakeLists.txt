@@ -1,6 +1,12 @@
-spmhd_test(test_apps test_sod.cpp)
+spmhd_test(test_apps test_sod.cpp test_brio_wu.cpp)
+target_link_libraries(test_apps PRIVATE spmhd_brio_wu)
 
 add_test(NAME sph_sod_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:sph-sod>
                  ${PROJECT_SOURCE_DIR}/tests/io/test_yt_open.py ${CMAKE_CURRENT_BINARY_DIR}/cli)
 set_tests_properties(sph_sod_cli PROPERTIES TIMEOUT 300)
+
+add_test(NAME sph_brio_wu_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_mhd_cli.sh $<TARGET_FILE:sph-brio-wu>
+                 ${CMAKE_CURRENT_BINARY_DIR}/mhd-cli)
+set_tests_properties(sph_brio_wu_cli PROPERTIES TIMEOUT 300)

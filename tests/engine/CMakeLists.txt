@@ -1,1 +1,1 @@
-spmhd_test(test_engine test_neighbours.cpp test_derivatives.cpp test_simulation.cpp)
+spmhd_test(test_engine test_neighbours.cpp test_derivatives.cpp test_simulation.cpp test_mhd.cpp)

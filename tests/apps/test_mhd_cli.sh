@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# sph-brio-wu as a user runs it: MHD flags, bad input, and the MHD outputs.
+set -u
+app="$1"; work="$2"
+rm -rf "$work"; mkdir -p "$work"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+expect_error() {
+  local want="$1"; shift
+  local out; out=$("$app" "$@" --out "$work/bad" 2>&1); local rc=$?
+  [ $rc -ne 0 ] || fail "'$*' exited 0"
+  echo "$out" | grep -qi -- "$want" || fail "'$*' did not mention '$want': $out"
+}
+"$app" --help | grep -q -- "--resistivity-switch" || fail "--help does not list --resistivity-switch"
+expect_error "--resistivity-switch" --resistivity-switch magic
+expect_error "--alpha-b-min" --alpha-b-min 0.5 --alpha-b-max 0.1
+expect_error "--alpha-b" --alpha-b -1
+
+"$app" --n 320 --t-end 0.02 --dt-out 0.01 --out "$work/run" --quiet > "$work/run.log" 2>&1 \
+  || fail "short run failed: $(cat "$work/run.log")"
+grep -q "Brio-Wu plateaus" "$work/run.log" || fail "no plateau table printed"
+[ -s "$work/run/brio-wu.png" ] || fail "no plot written"
+/usr/bin/python3 - "$work/run" <<'PY' || fail "MHD outputs are not what a user expects"
+import json, sys
+import h5py
+d = sys.argv[1]
+with h5py.File(f"{d}/snapshot_0002.hdf5") as f:
+    g = f["PartType0"]
+    for name in ("MagneticFluxDensities", "DednerScalarsOverCleaningSpeeds", "MagneticDivergences",
+                 "ResistivityParameters", "Velocities"):
+        assert name in g, name
+    assert g["MagneticFluxDensities"].shape[1] == 3
+    assert abs(g["MagneticFluxDensities"][0, 0] - 0.75) < 1e-3
+head = open(f"{d}/energy.csv").readline().strip().split(",")
+for col in ("magnetic", "cross_helicity", "divb_error_mean", "divb_error_max", "alpha_b_mean",
+            "alpha_b_max", "psi_energy"):
+    assert col in head, col
+s = json.load(open(f"{d}/summary.json"))
+assert s["status"] == "ok" and s["diagnostics"]["plateaus"], s
+stages = {st["stage"] for st in s["timing"]["stages"]}
+assert "magnetic gradients" in stages, stages
+PY
+if [ $failures -eq 0 ]; then echo "test_mhd_cli: all checks passed"; else echo "test_mhd_cli: $failures failures"; exit 1; fi
