@@ -1,0 +1,59 @@
+// sph-orszag-tang: the 2D Orszag-Tang vortex, the project's demo.
+//
+//   sph-orszag-tang --n 128 --resistivity-switch tp13 --out out/orszag-tang
+#include "apps/common/app_main.hpp"
+#include "apps/common/mhd_options.hpp"
+#include "apps/orszag_tang/orszag_tang.hpp"
+
+#include <cstdio>
+
+int main(int argc, char** argv) {
+    CLI::App app{"sph-orszag-tang: 2D Orszag-Tang vortex (REFERENCES.md), t = 1"};
+    apps::CommonOptions opt;
+    opt.n = 128;
+    opt.t_end = 1.0;
+    opt.dt_out = 0.05;
+    opt.out = "out/orszag-tang";
+    apps::add_common_options(app, opt, "particles across the unit box (n x n on a square lattice)");
+    apps::MhdOptions mopt;
+    mopt.sigma = 0.3; // optimal cleaning damping in 2D (Tricco & Price 2012)
+    apps::add_mhd_options(app, mopt);
+    return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
+        engine::Scene<2> scene;
+        scene.box = apps::orszag_tang::box();
+        scene.eos = engine::Adiabatic{apps::orszag_tang::gamma};
+        scene.numerics = apps::numerics_from(opt);
+        scene.viscosity = engine::ViscosityConst{opt.alpha};
+        if (opt.alpha_u > 0) scene.conductivity = engine::ConductivityConst{opt.alpha_u};
+        scene.mhd = apps::mhd_config_from(mopt);
+        const double hfact =
+            opt.hfact > 0 ? opt.hfact : physics::kernel_default_hfact(scene.numerics.kernel);
+        engine::Simulation<2> sim(scene, apps::orszag_tang::make_vortex(opt.n, hfact));
+        apps::Run<2> driver(opt, "sph-orszag-tang", params);
+        nlohmann::json emag = nlohmann::json::array();
+        const auto result = driver.execute(
+            sim,
+            [&](const auto& s, nlohmann::json& diag) {
+                const auto e0 = apps::orszag_tang::analytic_initial_energies();
+                diag["initial_energies_analytic"] = {
+                    {"kinetic", e0.kinetic}, {"magnetic", e0.magnetic}, {"thermal", e0.thermal}};
+                diag["magnetic_energy"] = emag;
+                diag["resistivity_switch"] = mopt.resistivity_switch;
+                std::printf("Orszag-Tang (%s): E_mag at t = %.3g is %.5f\n",
+                            mopt.resistivity_switch.c_str(), s.time(), s.sums().magnetic);
+                if (!opt.no_plot)
+                    apps::plot({"plot_orszag_tang.py", "--dir", opt.out, "--title",
+                                "Orszag-Tang, " + std::to_string(opt.n) + "^2, " +
+                                    mopt.resistivity_switch});
+            },
+            [&](const auto& s, nlohmann::json& entry) {
+                const auto g = s.sums();
+                entry["magnetic_energy"] = g.magnetic;
+                entry["kinetic_energy"] = g.kinetic;
+                entry["thermal_energy"] = g.thermal;
+                entry["divb_error_mean"] = g.divb_error_mean();
+                emag.push_back({s.time(), g.magnetic});
+            });
+        return result.exit_code;
+    });
+}

@@ -1,0 +1,23 @@
+// Orszag-Tang vortex in 2D (REFERENCES.md): gamma = 5/3, B0 = 1/sqrt(4 pi),
+// rho0 = 25/(36 pi), P0 = 5/(12 pi), periodic box [-0.5, 0.5]^2,
+// v = (-sin 2 pi y, sin 2 pi x), B = B0 (-sin 2 pi y, sin 4 pi x) with x, y
+// measured from the box corner.
+#pragma once
+
+#include "engine/simulation.hpp"
+
+namespace apps::orszag_tang {
+
+constexpr double gamma = 5.0 / 3.0;
+
+engine::Box<2> box();
+// n x n particles on a square lattice (equal masses, uniform density).
+engine::Particles<2> make_vortex(int n, double hfact);
+
+// Initial energies per unit area from the analytic fields (REFERENCES.md).
+struct Energies {
+    double kinetic, magnetic, thermal;
+};
+Energies analytic_initial_energies();
+
+} // namespace apps::orszag_tang
