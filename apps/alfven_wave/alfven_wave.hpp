@@ -1,0 +1,37 @@
+// Circularly polarised Alfven wave (Toth 2000; REFERENCES.md): rho = 1,
+// P = 0.1, gamma = 5/3, B_par = 1, v_par = 0, v_perp = B_perp = 0.1 sin(2 pi x_par),
+// v_z = B_z = 0.1 cos(2 pi x_par): lambda = 1, v_A = 1, period 1. With
+// v_perp = +B_perp the wave travels towards -x_par, so the exact solution at
+// time t is the initial one evaluated at x_par + t.
+#pragma once
+
+#include "engine/simulation.hpp"
+
+#include <array>
+
+namespace apps::alfven {
+
+constexpr double gamma = 5.0 / 3.0, amplitude = 0.1;
+
+// Wave geometry: direction of propagation and two perpendicular unit vectors.
+struct Geometry {
+    std::array<double, 3> k, e1, e2;
+};
+template <int Dim>
+Geometry geometry();
+template <int Dim>
+engine::Box<Dim> box();
+// n: particles along x (2D: 1/cos 30 long; 3D: 3 long).
+template <int Dim>
+engine::Particles<Dim> make_wave(int n, double hfact);
+
+struct WaveErrors {
+    double l1_B = 0, l1_v = 0; // mean |q_perp - exact| over particles, both perp components
+};
+template <int Dim>
+WaveErrors l1_errors(const engine::Simulation<Dim>& sim);
+
+// h k dB / |B|: what the Tricco-Price switch should read on the wave (REFERENCES.md).
+double expected_tp13_alpha(double h);
+
+} // namespace apps::alfven
