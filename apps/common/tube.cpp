@@ -14,40 +14,37 @@ engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bo
     if (!(cfg.gamma > 1.0))
         throw std::invalid_argument("--gamma: " + std::to_string(cfg.gamma) +
                                     " is not allowed; an adiabatic gas needs gamma > 1");
-    const double ratio_real = cfg.left.rho / cfg.right.rho;
-    const int ratio = static_cast<int>(std::lround(ratio_real));
-    if (ratio < 1 || std::fabs(ratio_real - ratio) > 1e-9)
-        throw std::invalid_argument("tube: the density ratio must be a whole number for equal "
-                                    "masses on a lattice");
-    if (n <= 0 || n % (2 * ratio) != 0)
+    const double L = cfg.half_length;
+    const double ratio = cfg.right.rho / cfg.left.rho;
+    const int n_left = static_cast<int>(std::lround(n * L));
+    const int n_right = static_cast<int>(std::lround(n * ratio * L));
+    if (n <= 0 || std::fabs(n * L - static_cast<double>(n_left)) > 1e-9 || n_right < 8)
         throw std::invalid_argument("--n: " + std::to_string(n) +
-                                    " must be a positive multiple of " + std::to_string(2 * ratio) +
-                                    " (equal-mass particles on both sides)");
-    const double dx = 1.0 / n, m = cfg.left.rho * dx;
+                                    " must be positive, give a whole number of particles in the "
+                                    "tube half-length " + std::to_string(L) +
+                                    " and at least 8 in the right state");
+    const double m = cfg.left.rho * L / static_cast<double>(n_left);
     std::vector<double> x;
-    for (int k = 0; k < n / 2; ++k)
-        x.push_back(-0.5 + (k + 0.5) * dx);
-    for (int k = 0; k < n / ratio; ++k)
-        x.push_back((k + 0.5) * dx * ratio);
-    for (int k = 0; k < n / 2; ++k)
-        x.push_back(1.0 + (k + 0.5) * dx);
-    engine::FieldSet fields{Field::position, Field::velocity, Field::mass, Field::smoothing_length,
-                            Field::internal_energy};
+    x.reserve(static_cast<std::size_t>(n_left + n_right));
+    for (int k = 0; k < n_left; ++k) x.push_back(-L + (k + 0.5) * L / n_left);
+    for (int k = 0; k < n_right; ++k) x.push_back((k + 0.5) * L / n_right);
+    const double rho_right = m * static_cast<double>(n_right) / L; // exact lattice density
+    engine::FieldSet fields{Field::position, Field::velocity, Field::mass,
+                            Field::smoothing_length, Field::internal_energy};
     if (mhd) fields.set(Field::B);
     engine::Particles<1> p(x.size(), fields);
     if (mhd) p.set_velocity_components(3);
     for (std::size_t i = 0; i < x.size(); ++i) {
-        const bool left = x[i] < 0.0 || x[i] >= 1.0;
+        const bool left = x[i] < 0.0;
         const TubeState& s = left ? cfg.left : cfg.right;
+        const double rho = left ? cfg.left.rho : rho_right;
         p.col(Field::position)[i] = x[i];
         p.col(Field::mass)[i] = m;
-        p.col(Field::internal_energy)[i] = s.P / ((cfg.gamma - 1.0) * s.rho);
-        p.col(Field::smoothing_length)[i] = hfact * m / s.rho;
-        for (int c = 0; c < p.velocity_components(); ++c)
-            p.col(Field::velocity, c)[i] = s.v[c];
+        p.col(Field::internal_energy)[i] = s.P / ((cfg.gamma - 1.0) * rho);
+        p.col(Field::smoothing_length)[i] = hfact * m / rho;
+        for (int c = 0; c < p.velocity_components(); ++c) p.col(Field::velocity, c)[i] = s.v[c];
         if (mhd)
-            for (int c = 0; c < 3; ++c)
-                p.col(Field::B, c)[i] = s.B[c];
+            for (int c = 0; c < 3; ++c) p.col(Field::B, c)[i] = s.B[c];
     }
     return p;
 }

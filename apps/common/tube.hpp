@@ -1,10 +1,11 @@
 // One-dimensional Riemann-problem tubes with equal-mass particles, shared by
 // the shock-tube apps (Sod, Brio-Wu, Ryu-Jones).
 //
-// The tube is periodic on x in [-0.5, 1.5): the left state fills [-0.5, 0)
-// and [1, 1.5), the right state [0, 1). The waves from x = 0 are compared on
-// [-0.5, 0.5] while their mirror images from x = 1 stay out of that window
-// (the trick of SWIFT's periodic shock-tube boxes).
+// The tube is periodic on x in [-L, L): the left state fills [-L, 0), the
+// right state [0, L). The waves from x = 0 are compared on [-0.5, 0.5] while
+// those of the reversed problem at the periodic seam x = +-L stay out of that
+// window (the trick of SWIFT's periodic shock-tube boxes); L = 1 suits Sod and
+// Brio-Wu, faster tubes take L = 2.
 //
 //   apps::TubeConfig cfg{.left = {1, 1, {}, {0.75, 1, 0}}, .right = {...}, .gamma = 2};
 //   engine::Particles<1> p = apps::make_tube_1d(cfg, 800, 1.2, /*mhd=*/true);
@@ -27,14 +28,17 @@ struct TubeState {
 struct TubeConfig {
     TubeState left, right;
     double gamma = 1.4;
+    double half_length = 1.0; // L
 };
 
-inline engine::Box<1> tube_box_1d() {
-    return {{-0.5}, {1.5}, {true}};
+inline engine::Box<1> tube_box_1d(double half_length = 1.0) {
+    return {{-half_length}, {half_length}, {true}};
 }
 
-// n: particles per unit length in the left state. Throws std::invalid_argument
-// naming --n or --gamma when the setup is impossible.
+// n: particles per unit length in the left state; the right state gets
+// round(n rho_R / rho_L) per unit length (equal masses; the right density is
+// then exact to 1/n and u is set so that P is exact). Throws
+// std::invalid_argument naming --n or --gamma when the setup is impossible.
 engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bool mhd);
 
 // Mean of a particle field over x in [x0, x1] (a plateau measurement).

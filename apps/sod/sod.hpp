@@ -1,10 +1,8 @@
 // Sod shock tube (REFERENCES.md): setup and diagnostics against the exact
 // Riemann solution, used by the sph-sod app and its tests.
 //
-// The tube is periodic on x in [-0.5, 1.5): the left state fills [-0.5, 0)
-// and [1, 1.5), the right state [0, 1), so the waves from x = 0 are compared on
-// [-0.5, 0.5] while their mirror images from x = 1 stay out of that window
-// until well after t = 0.2 (the same trick as SWIFT's periodic Sod box).
+// The 1D tube is the shared periodic tube of apps/common/tube.hpp on
+// [-1, 1); the 3D tube is a lattice version of it on [-0.5, 1.5) x w x w.
 #pragma once
 
 #include "engine/simulation.hpp"

@@ -66,7 +66,7 @@ TEST(BrioWu, SwitchStaysOffInUniformRegionsAndOnAtTheWaves) {
     double far = 0, waves = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double x = p.col(Field::position)[i], a = p.col(Field::alpha_B)[i];
-        if (x < -0.3) far = std::max(far, a); // ahead of the left fast rarefaction
+        if (x > -0.45 && x < -0.3) far = std::max(far, a); // ahead of the left fast rarefaction
         if (x > -0.05 && x < 0.2) waves = std::max(waves, a);
     }
     EXPECT_LT(far, 1e-10); // undisturbed state: grad B = 0 to round-off

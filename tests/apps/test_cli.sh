@@ -22,7 +22,7 @@ expect_error "--n" --n -5
 expect_error "--n" --n 0
 expect_error "--t-end" --t-end 0
 expect_error "--gamma" --gamma 1.0
-expect_error "--n" --n 801
+expect_error "--n" --n 40
 expect_error "missing.toml" --config "$work/missing.toml"
 expect_error "--schedule" --schedule sometimes
 

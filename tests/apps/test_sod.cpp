@@ -86,7 +86,7 @@ TEST(Sod, SetupMatchesTheLeftAndRightStates) {
 
 TEST(Sod, RejectsImpossibleSetups) {
     apps::sod::SodConfig cfg;
-    cfg.n = 801;
+    cfg.n = 40; // only 5 particles in the right state
     EXPECT_THROW(apps::sod::make_tube_1d(cfg, 1.2), std::invalid_argument);
     cfg.n = 800;
     cfg.gamma = 1.0;
