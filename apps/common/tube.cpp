@@ -21,16 +21,18 @@ engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bo
     if (n <= 0 || std::fabs(n * L - static_cast<double>(n_left)) > 1e-9 || n_right < 8)
         throw std::invalid_argument("--n: " + std::to_string(n) +
                                     " must be positive, give a whole number of particles in the "
-                                    "tube half-length " + std::to_string(L) +
-                                    " and at least 8 in the right state");
+                                    "tube half-length " +
+                                    std::to_string(L) + " and at least 8 in the right state");
     const double m = cfg.left.rho * L / static_cast<double>(n_left);
     std::vector<double> x;
     x.reserve(static_cast<std::size_t>(n_left + n_right));
-    for (int k = 0; k < n_left; ++k) x.push_back(-L + (k + 0.5) * L / n_left);
-    for (int k = 0; k < n_right; ++k) x.push_back((k + 0.5) * L / n_right);
+    for (int k = 0; k < n_left; ++k)
+        x.push_back(-L + (k + 0.5) * L / n_left);
+    for (int k = 0; k < n_right; ++k)
+        x.push_back((k + 0.5) * L / n_right);
     const double rho_right = m * static_cast<double>(n_right) / L; // exact lattice density
-    engine::FieldSet fields{Field::position, Field::velocity, Field::mass,
-                            Field::smoothing_length, Field::internal_energy};
+    engine::FieldSet fields{Field::position, Field::velocity, Field::mass, Field::smoothing_length,
+                            Field::internal_energy};
     if (mhd) fields.set(Field::B);
     engine::Particles<1> p(x.size(), fields);
     if (mhd) p.set_velocity_components(3);
@@ -42,9 +44,11 @@ engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bo
         p.col(Field::mass)[i] = m;
         p.col(Field::internal_energy)[i] = s.P / ((cfg.gamma - 1.0) * rho);
         p.col(Field::smoothing_length)[i] = hfact * m / rho;
-        for (int c = 0; c < p.velocity_components(); ++c) p.col(Field::velocity, c)[i] = s.v[c];
+        for (int c = 0; c < p.velocity_components(); ++c)
+            p.col(Field::velocity, c)[i] = s.v[c];
         if (mhd)
-            for (int c = 0; c < 3; ++c) p.col(Field::B, c)[i] = s.B[c];
+            for (int c = 0; c < 3; ++c)
+                p.col(Field::B, c)[i] = s.B[c];
     }
     return p;
 }
