@@ -13,15 +13,9 @@ namespace {
 template <int Dim>
 int run(const apps::CommonOptions& opt, const apps::MhdOptions& mopt,
         const apps::Parameters& params) {
-    engine::Scene<Dim> scene;
-    scene.box = apps::alfven::box<Dim>();
-    scene.eos = engine::Adiabatic{apps::alfven::gamma};
-    scene.numerics = apps::numerics_from(opt);
-    scene.viscosity = engine::ViscosityConst{opt.alpha};
-    if (opt.alpha_u > 0) scene.conductivity = engine::ConductivityConst{opt.alpha_u};
+    auto scene = apps::adiabatic_scene<Dim>(opt, apps::alfven::box<Dim>(), apps::alfven::gamma);
     scene.mhd = apps::mhd_config_from(mopt);
-    const double hfact =
-        opt.hfact > 0 ? opt.hfact : physics::kernel_default_hfact(scene.numerics.kernel);
+    const double hfact = apps::hfact_from(opt);
     engine::Simulation<Dim> sim(scene, apps::alfven::make_wave<Dim>(opt.n, hfact));
     apps::Run<Dim> driver(opt, "sph-alfven-wave", params);
     const auto result = driver.execute(sim, [&](const auto& s, nlohmann::json& diag) {

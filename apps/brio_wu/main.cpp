@@ -22,15 +22,9 @@ int main(int argc, char** argv) {
     apps::add_mhd_options(app, mopt);
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         const auto tube = apps::brio_wu::config();
-        engine::Scene<1> scene;
-        scene.box = apps::tube_box_1d();
-        scene.eos = engine::Adiabatic{tube.gamma};
-        scene.numerics = apps::numerics_from(opt);
-        scene.viscosity = engine::ViscosityConst{opt.alpha};
-        if (opt.alpha_u > 0) scene.conductivity = engine::ConductivityConst{opt.alpha_u};
+        auto scene = apps::adiabatic_scene<1>(opt, apps::tube_box_1d(), tube.gamma);
         scene.mhd = apps::mhd_config_from(mopt);
-        const double hfact =
-            opt.hfact > 0 ? opt.hfact : physics::kernel_default_hfact(scene.numerics.kernel);
+        const double hfact = apps::hfact_from(opt);
         engine::Simulation<1> sim(scene, apps::make_tube_1d(tube, opt.n, hfact, true));
         apps::Run<1> driver(opt, "sph-brio-wu", params);
         const auto result = driver.execute(sim, [&](const auto& s, nlohmann::json& diag) {

@@ -85,6 +85,11 @@ engine::NumericsConfig numerics_from(const CommonOptions& opt) {
     return num;
 }
 
+double hfact_from(const CommonOptions& opt) {
+    return opt.hfact > 0 ? opt.hfact
+                         : physics::kernel_default_hfact(physics::kernel_from_name(opt.kernel));
+}
+
 // --- timing table and trace -----------------------------------------------
 
 template <int Dim>

@@ -42,5 +42,21 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
 
 engine::Schedule schedule_from(const CommonOptions& opt);
 engine::NumericsConfig numerics_from(const CommonOptions& opt);
+// --hfact, or the kernel's default when it is 0.
+double hfact_from(const CommonOptions& opt);
+
+// What every app's scene takes from the common flags: the box, an adiabatic
+// gas, the numerics, constant viscosity and (when --alpha-u > 0) conductivity.
+template <int Dim>
+engine::Scene<Dim> adiabatic_scene(const CommonOptions& opt, const engine::Box<Dim>& box,
+                                   double gamma) {
+    engine::Scene<Dim> scene;
+    scene.box = box;
+    scene.eos = engine::Adiabatic{gamma};
+    scene.numerics = numerics_from(opt);
+    scene.viscosity = engine::ViscosityConst{opt.alpha};
+    if (opt.alpha_u > 0) scene.conductivity = engine::ConductivityConst{opt.alpha_u};
+    return scene;
+}
 
 } // namespace apps

@@ -19,15 +19,10 @@ int main(int argc, char** argv) {
     mopt.sigma = 0.3; // optimal cleaning damping in 2D (Tricco & Price 2012)
     apps::add_mhd_options(app, mopt);
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
-        engine::Scene<2> scene;
-        scene.box = apps::orszag_tang::box();
-        scene.eos = engine::Adiabatic{apps::orszag_tang::gamma};
-        scene.numerics = apps::numerics_from(opt);
-        scene.viscosity = engine::ViscosityConst{opt.alpha};
-        if (opt.alpha_u > 0) scene.conductivity = engine::ConductivityConst{opt.alpha_u};
+        auto scene =
+            apps::adiabatic_scene<2>(opt, apps::orszag_tang::box(), apps::orszag_tang::gamma);
         scene.mhd = apps::mhd_config_from(mopt);
-        const double hfact =
-            opt.hfact > 0 ? opt.hfact : physics::kernel_default_hfact(scene.numerics.kernel);
+        const double hfact = apps::hfact_from(opt);
         engine::Simulation<2> sim(scene, apps::orszag_tang::make_vortex(opt.n, hfact));
         apps::Run<2> driver(opt, "sph-orszag-tang", params);
         nlohmann::json emag = nlohmann::json::array();

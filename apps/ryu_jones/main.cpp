@@ -26,15 +26,10 @@ int main(int argc, char** argv) {
         apps::CommonOptions o = opt;
         if (app.count("--t-end") == 0) o.t_end = rj.t_end; // the paper's time unless overridden
         if (app.count("--dt-out") == 0) o.dt_out = o.t_end / 4;
-        engine::Scene<1> scene;
-        scene.box = apps::tube_box_1d(rj.tube.half_length);
-        scene.eos = engine::Adiabatic{rj.tube.gamma};
-        scene.numerics = apps::numerics_from(o);
-        scene.viscosity = engine::ViscosityConst{o.alpha};
-        if (o.alpha_u > 0) scene.conductivity = engine::ConductivityConst{o.alpha_u};
+        auto scene =
+            apps::adiabatic_scene<1>(o, apps::tube_box_1d(rj.tube.half_length), rj.tube.gamma);
         scene.mhd = apps::mhd_config_from(mopt);
-        const double hfact =
-            o.hfact > 0 ? o.hfact : physics::kernel_default_hfact(scene.numerics.kernel);
+        const double hfact = apps::hfact_from(o);
         engine::Simulation<1> sim(scene, apps::make_tube_1d(rj.tube, o.n, hfact, true));
         apps::Run<1> driver(o, "sph-ryu-jones", params);
         const auto result = driver.execute(sim, [&](const auto& s, nlohmann::json& diag) {

@@ -13,14 +13,8 @@ namespace {
 template <int Dim>
 int run(const apps::CommonOptions& opt, const apps::sod::SodConfig& cfg,
         const std::map<std::string, std::string>& params) {
-    engine::Scene<Dim> scene;
-    scene.box = apps::sod::tube_box<Dim>(cfg);
-    scene.eos = engine::Adiabatic{cfg.gamma};
-    scene.numerics = apps::numerics_from(opt);
-    scene.viscosity = engine::ViscosityConst{opt.alpha};
-    if (opt.alpha_u > 0) scene.conductivity = engine::ConductivityConst{opt.alpha_u};
-    const double hfact =
-        opt.hfact > 0 ? opt.hfact : physics::kernel_default_hfact(scene.numerics.kernel);
+    auto scene = apps::adiabatic_scene<Dim>(opt, apps::sod::tube_box<Dim>(cfg), cfg.gamma);
+    const double hfact = apps::hfact_from(opt);
     engine::Particles<Dim> ic;
     if constexpr (Dim == 1)
         ic = apps::sod::make_tube_1d(cfg, hfact);

@@ -49,3 +49,45 @@ TEST(OrszagTang, ShortRunStaysFiniteAndNearlyDivergenceFree) {
 }
 
 } // namespace
+
+namespace {
+
+// The seed's central comparison at 128^2 (REFERENCES.md): the Tricco-Price
+// switch is less dissipative than alpha_B = 1, so it keeps more magnetic
+// energy; the run goes to t = 1 with total energy conserved to 1e-2.
+struct VortexRun {
+    double emag_half = 0, energy_drift = 0, worst_divb = 0;
+    bool finished = false;
+};
+
+VortexRun run_vortex(engine::ResistivitySwitch sw, double t_end) {
+    engine::Scene<2> scene = vortex_scene();
+    scene.mhd->resistivity = sw;
+    engine::Simulation<2> sim(scene, apps::orszag_tang::make_vortex(128, 1.2));
+    sim.initialise();
+    const double e0 = sim.sums().total();
+    VortexRun r;
+    for (double t_out : {0.5, t_end}) {
+        while (sim.time() < t_out - 1e-12) {
+            sim.step(t_out - sim.time());
+            r.worst_divb = std::max(r.worst_divb, sim.sums().divb_error_mean());
+        }
+        if (t_out == 0.5) r.emag_half = sim.sums().magnetic;
+    }
+    r.energy_drift = std::fabs(sim.sums().total() - e0) / e0;
+    r.finished = sim.time() >= t_end - 1e-12;
+    return r;
+}
+
+TEST(OrszagTang, TriccoPriceKeepsMoreMagneticEnergyThanConstantResistivityAt128) {
+    const auto tp13 = run_vortex(engine::ResistivityTP13{0.0, 1.0}, 1.0);
+    const auto fixed = run_vortex(engine::ResistivityConst{1.0}, 0.5);
+    std::printf("OT 128^2: E_mag(0.5) tp13 %.5f, const %.5f; tp13 energy drift to t=1 %.2e, worst "
+                "mean h|divB|/|B| %.3e\n",
+                tp13.emag_half, fixed.emag_half, tp13.energy_drift, tp13.worst_divb);
+    EXPECT_TRUE(tp13.finished); // no NaN stopped it
+    EXPECT_LT(tp13.energy_drift, 1e-2);
+    EXPECT_GT(tp13.emag_half, fixed.emag_half);
+}
+
+} // namespace
