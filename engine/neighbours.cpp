@@ -56,24 +56,44 @@ NeighbourLists symmetrise(std::vector<std::vector<std::uint32_t>>& directed) {
             for (auto j : directed[i])
                 transpose[fill[j]++] = static_cast<std::uint32_t>(i);
     }
-    std::vector<std::vector<std::uint32_t>> merged(n);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        auto& own = directed[i];
-        std::sort(own.begin(), own.end());
-        auto& out = merged[i];
-        out.reserve(own.size() + (tcount[i + 1] - tcount[i]));
-        std::set_union(own.begin(), own.end(), transpose.begin() + static_cast<long>(tcount[i]),
-                       transpose.begin() + static_cast<long>(tcount[i + 1]),
-                       std::back_inserter(out));
-    });
+    // Union of each sorted directed list with its sorted transposed list,
+    // counted first and then written straight into the CSR arrays.
+    auto transposed = [&](std::size_t i) {
+        return std::pair{transpose.begin() + static_cast<long>(tcount[i]),
+                         transpose.begin() + static_cast<long>(tcount[i + 1])};
+    };
     NeighbourLists lists;
     lists.offset.assign(n + 1, 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            auto& own = directed[i];
+            std::sort(own.begin(), own.end());
+            const auto [t0, t1] = transposed(i);
+            std::size_t count = 0;
+            auto a0 = own.begin();
+            auto b0 = t0;
+            while (a0 != own.end() && b0 != t1) {
+                if (*a0 < *b0)
+                    ++a0;
+                else if (*b0 < *a0)
+                    ++b0;
+                else
+                    ++a0, ++b0;
+                ++count;
+            }
+            count += static_cast<std::size_t>(own.end() - a0) + static_cast<std::size_t>(t1 - b0);
+            lists.offset[i + 1] = count;
+        }
+    });
     for (std::size_t i = 0; i < n; ++i)
-        lists.offset[i + 1] = lists.offset[i] + merged[i].size();
+        lists.offset[i + 1] += lists.offset[i];
     lists.index.resize(lists.offset[n]);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        std::copy(merged[i].begin(), merged[i].end(),
-                  lists.index.begin() + static_cast<long>(lists.offset[i]));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const auto [t0, t1] = transposed(i);
+            std::set_union(directed[i].begin(), directed[i].end(), t0, t1,
+                           lists.index.begin() + static_cast<long>(lists.offset[i]));
+        }
     });
     return lists;
 }
