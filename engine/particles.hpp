@@ -8,6 +8,7 @@
 #include "engine/fields.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -64,6 +65,14 @@ public:
     double* col(Field f, int c = 0) { return checked(f, c).data(); }
     const double* col(Field f, int c = 0) const {
         return const_cast<Particles*>(this)->checked(f, c).data();
+    }
+    // Every component's column (nullptr past the last), fetched once per loop
+    // rather than once per particle.
+    std::array<const double*, 3> columns(Field f) const {
+        std::array<const double*, 3> c{};
+        for (int k = 0; k < components(f); ++k)
+            c[k] = col(f, k);
+        return c;
     }
     // nullptr when the field is not allocated (optional inputs of a stage).
     const double* col_or_null(Field f, int c = 0) const { return has(f) ? col(f, c) : nullptr; }

@@ -109,11 +109,11 @@ void Simulation<Dim>::rebuild_neighbours() {
     constexpr int bits = Dim == 1 ? 63 : Dim == 2 ? 31 : 21;
     const double scale = std::ldexp(1.0, std::min(bits, 31)) - 1.0;
     std::vector<std::uint64_t> key(n);
+    const auto pos = p_.columns(Field::position);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         std::array<std::uint32_t, Dim> c;
         for (int d = 0; d < Dim; ++d) {
-            const double s =
-                std::clamp((p_.col(Field::position, d)[i] - lo[d]) / span[d], 0.0, 1.0);
+            const double s = std::clamp((pos[d][i] - lo[d]) / span[d], 0.0, 1.0);
             c[d] = static_cast<std::uint32_t>(s * scale);
         }
         key[i] = Dim == 1 ? c[0] : morton_key<Dim>(c);
@@ -166,10 +166,11 @@ template <int Dim>
 double max_displacement2(const Particles<Dim>& p, const std::array<std::vector<double>, Dim>& x0,
                          const physics::PeriodicWrap<Dim>& wrap) {
     double dmax2 = 0;
+    const auto x = p.columns(Field::position);
     for (std::size_t i = 0; i < p.size(); ++i) {
         double s = 0;
         for (int d = 0; d < Dim; ++d) {
-            const double dx = wrap.apply(p.col(Field::position, d)[i] - x0[d][i], d);
+            const double dx = wrap.apply(x[d][i] - x0[d][i], d);
             s += dx * dx;
         }
         dmax2 = std::max(dmax2, s);
@@ -355,9 +356,12 @@ void Simulation<Dim>::density_block(std::size_t b) {
         omega[i] = res.omega;
         evals += static_cast<std::size_t>(res.evaluations);
         limited |= static_cast<char>(res.h_limited);
-        std::visit(
-            [&](const auto& eos) {
-                using E = std::decay_t<decltype(eos)>;
+    }
+    // Equation of state: one dispatch per block, then a plain loop.
+    std::visit(
+        [&](const auto& eos) {
+            using E = std::decay_t<decltype(eos)>;
+            for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
                 if constexpr (std::is_same_v<E, Adiabatic>) {
                     const physics::AdiabaticEos e{eos.gamma};
                     P[i] = e.pressure(rho[i], u[i]);
@@ -367,9 +371,9 @@ void Simulation<Dim>::density_block(std::size_t b) {
                     P[i] = e.pressure(rho[i], 0);
                     cs[i] = e.sound_speed(rho[i], 0);
                 }
-            },
-            scene_.eos);
-    }
+            }
+        },
+        scene_.eos);
     if (mhd()) // B = rho (B/rho) at the predicted time
         for (int c = 0; c < 3; ++c) {
             const double* brho = p_.col(F::B_over_rho_pred, c);
@@ -574,10 +578,12 @@ void Simulation<Dim>::integrate_block(std::size_t b) {
     const double* vsig = p_.col(F::vsig_max);
     const auto& num = scene_.numerics;
     double dt = std::numeric_limits<double>::infinity();
+    const auto acc = p_.columns(F::acceleration);
+    const int nv = p_.velocity_components();
     for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
         double a2 = 0;
-        for (int d = 0; d < p_.velocity_components(); ++d) {
-            const double a = p_.col(F::acceleration, d)[i];
+        for (int d = 0; d < nv; ++d) {
+            const double a = acc[d][i];
             a2 += a * a;
         }
         if (vsig[i] > 0) dt = std::min(dt, num.courant * h[i] / vsig[i]);
@@ -592,10 +598,11 @@ void Simulation<Dim>::diagnostics_block(std::size_t b) {
     const double* m = p_.col(Field::mass);
     const double* u = p_.col_or_null(Field::internal_energy);
     const int nv = p_.velocity_components();
+    const auto vel = p_.columns(Field::velocity);
     for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
         double v2 = 0;
         for (int d = 0; d < nv; ++d) {
-            const double v = p_.col(Field::velocity, d)[i];
+            const double v = vel[d][i];
             v2 += v * v;
             s.momentum[d] += m[i] * v;
         }
@@ -608,12 +615,13 @@ void Simulation<Dim>::diagnostics_block(std::size_t b) {
         const double* divb = p_.col(Field::div_B);
         const double* psi = p_.col(Field::psi_ch);
         const double* aB = p_.col(Field::alpha_B);
+        const auto brho = p_.columns(Field::B_over_rho);
         for (std::size_t i = block_begin(b); i < block_end(b); ++i) {
             double B2 = 0, vB = 0;
             for (int c = 0; c < 3; ++c) {
-                const double Bc = rho[i] * p_.col(Field::B_over_rho, c)[i];
+                const double Bc = rho[i] * brho[c][i];
                 B2 += Bc * Bc;
-                vB += Bc * p_.col(Field::velocity, c)[i];
+                vB += Bc * vel[c][i];
             }
             s.magnetic += 0.5 * m[i] * B2 / rho[i];
             s.cross_helicity += m[i] * vB / rho[i];

@@ -1,5 +1,6 @@
 #include "apps/common/driver.hpp"
 
+#include "apps/common/mhd_options.hpp"
 #include "io/atomic_file.hpp"
 #include "io/snapshot.hpp"
 
@@ -161,7 +162,6 @@ void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
     snap.code_version = "0.1.0";
     snap.parameters = parameters;
     snap.hydro_scheme = {{"Kernel function", physics::kernel_name(sim.scene().numerics.kernel)},
-                         {"Kernel target N_ngb", ""},
                          {"hfact", std::to_string(sim.hfact())},
                          {"Viscosity switch", "constant"},
                          {"Conductivity switch", sim.scene().conductivity ? "constant" : "off"}};
@@ -201,7 +201,7 @@ void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
         snap.add("DednerScalarsOverCleaningSpeeds", 1, scalar(Field::psi_ch));
         snap.add("MagneticDivergences", 1, scalar(Field::div_B));
         snap.add("ResistivityParameters", 1, scalar(Field::alpha_B));
-        snap.hydro_scheme["Resistivity switch"] = sim.scene().mhd ? "see Parameters" : "off";
+        snap.hydro_scheme["Resistivity switch"] = resistivity_name(*sim.scene().mhd);
     }
     snap.add_ids("ParticleIDs", p.ids());
     io::write_snapshot(path, snap);
