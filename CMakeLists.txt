@@ -57,7 +57,7 @@ target_include_directories(spmhd_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_
 target_link_libraries(spmhd_io PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json)
 
 # apps/common: the run driver shared by the thin apps (sits above engine and io).
-add_library(spmhd_driver apps/common/driver.cpp apps/common/app_main.cpp apps/common/tube.cpp
+add_library(spmhd_driver apps/common/driver.cpp apps/common/app_main.cpp apps/common/checkpoint.cpp apps/common/tube.cpp
             apps/common/mhd_options.cpp)
 target_include_directories(spmhd_driver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spmhd_driver PUBLIC spmhd_engine spmhd_io)

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace engine {
 namespace {
@@ -86,11 +88,37 @@ void NeighbourMaintenance<Dim>::rebuild(Particles<Dim>& p) {
     const double* h = p.col(Field::smoothing_length);
     for (std::size_t i = 0; i < n; ++i)
         search_radius_[i] = kernel_radius_ * h[i] * (1.0 + skin_);
-    std::array<const double*, Dim> x;
     for (int d = 0; d < Dim; ++d) {
-        x[d] = p.col(Field::position, d);
-        x_build_[d].assign(x[d], x[d] + n);
+        const double* x = p.col(Field::position, d);
+        x_build_[d].assign(x, x + n);
     }
+    build_lists(n);
+}
+
+template <int Dim>
+void NeighbourMaintenance<Dim>::restore(const Particles<Dim>& p,
+                                        const std::array<std::vector<double>, Dim>& x_build,
+                                        std::vector<double> search_radius) {
+    const std::size_t n = p.size();
+    for (int d = 0; d < Dim; ++d)
+        if (x_build[d].size() != n)
+            throw std::invalid_argument("neighbour reference positions hold " +
+                                        std::to_string(x_build[d].size()) + " values for " +
+                                        std::to_string(n) + " particles");
+    if (search_radius.size() != n)
+        throw std::invalid_argument("neighbour search radii hold " +
+                                    std::to_string(search_radius.size()) + " values for " +
+                                    std::to_string(n) + " particles");
+    x_build_ = x_build;
+    search_radius_ = std::move(search_radius);
+    build_lists(n);
+}
+
+template <int Dim>
+void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
+    std::array<const double*, Dim> x;
+    for (int d = 0; d < Dim; ++d)
+        x[d] = x_build_[d].data();
     lists_ = search_.build(x, search_radius_.data(), n);
 
     // Halo of each block: the blocks holding its particles' neighbours.

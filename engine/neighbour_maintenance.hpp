@@ -24,6 +24,14 @@ public:
     // Sorts p along the space-filling curve (ties by id), then builds the
     // lists with search radius R h (1 + skin) and each block's halo.
     void rebuild(Particles<Dim>& p);
+    // Rebuilds the lists a checkpoint recorded, from the positions and search
+    // radii of their last build (no sort: the store is already in that order),
+    // so that a restarted run walks exactly the same neighbours.
+    void restore(const Particles<Dim>& p, const std::array<std::vector<double>, Dim>& x_build,
+                 std::vector<double> search_radius);
+    const std::array<std::vector<double>, Dim>& build_positions() const { return x_build_; }
+    const std::vector<double>& search_radii() const { return search_radius_; }
+
     // False when some h or drift may have moved a neighbour outside the lists;
     // also updates dmax, the largest drift since the build.
     bool valid(const Particles<Dim>& p);
@@ -37,6 +45,8 @@ public:
     std::size_t block_count(std::size_t n) const { return (n + block_size_ - 1) / block_size_; }
 
 private:
+    void build_lists(std::size_t n); // from x_build_ and search_radius_
+
     Box<Dim> box_;
     double kernel_radius_, skin_;
     std::size_t block_size_;

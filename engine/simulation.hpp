@@ -16,6 +16,7 @@
 
 #include "engine/checks.hpp"
 #include "engine/diagnostics.hpp"
+#include "engine/engine_state.hpp"
 #include "engine/integrator.hpp"
 #include "engine/neighbour_maintenance.hpp"
 #include "engine/particles.hpp"
@@ -50,6 +51,13 @@ public:
     void initialise();
     // One step of min(dt_cfl, dt_max); returns the dt taken.
     double step(double dt_max);
+
+    // Everything the next step depends on (see engine/engine_state.hpp).
+    EngineState save_state() const;
+    // Continues from a saved state instead of initialise(): the simulation
+    // must have been built from the same scene (same effects and particle
+    // count). Throws std::invalid_argument naming what does not match.
+    void restore_state(const EngineState& state);
 
     double time() const { return time_; }
     double next_dt() const { return dt_next_; }

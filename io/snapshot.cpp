@@ -19,6 +19,12 @@ std::size_t SnapshotData::particle_count() const {
     return first.columns > 0 ? first.values.size() / static_cast<std::size_t>(first.columns) : 0;
 }
 
+const Dataset* Group::find(const std::string& dataset) const {
+    for (const Dataset& d : datasets)
+        if (d.name == dataset) return &d;
+    return nullptr;
+}
+
 void SnapshotData::add(std::string name, int columns, std::vector<double> values) {
     datasets.push_back(Dataset{std::move(name), columns, std::move(values), {}});
 }
@@ -242,6 +248,31 @@ void write_particles(hid_t file, const SnapshotData& data, hsize_t rows) {
     link_singular_names(group.get(), data);
 }
 
+void write_text_dataset(hid_t group, const std::string& name, const std::string& text) {
+    const std::string what = "cannot write text " + name;
+    const std::string bytes = text.empty() ? std::string(1, '\0') : text;
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose, what);
+    check(H5Tset_size(type.get(), bytes.size()), what);
+    check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), what);
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose, what);
+    Handle set(H5Dcreate2(group, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                          H5P_DEFAULT),
+               H5Dclose, what);
+    check(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()), what);
+}
+
+void write_groups(hid_t file, const SnapshotData& data) {
+    for (const Group& g : data.groups) {
+        Handle group = make_group(file, g.name.c_str());
+        for (const Dataset& d : g.datasets) {
+            const std::size_t size = d.is_integer() ? d.ids.size() : d.values.size();
+            write_dataset(group.get(), d, size / static_cast<std::size_t>(std::max(d.columns, 1)));
+        }
+        for (const auto& [name, text] : g.texts)
+            write_text_dataset(group.get(), name, text);
+    }
+}
+
 void write_file(const std::string& file_name, const SnapshotData& data) {
     Handle file(H5Fcreate(file_name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
                 "cannot create file");
@@ -249,6 +280,7 @@ void write_file(const std::string& file_name, const SnapshotData& data) {
     write_header(file.get(), data, static_cast<std::int64_t>(n));
     write_metadata(file.get(), data);
     write_particles(file.get(), data, n);
+    write_groups(file.get(), data);
     file.close("cannot close (flush) file");
 }
 
@@ -341,6 +373,65 @@ double read_first_header_value(const std::string& path, const std::string& attri
     return values.front();
 }
 
+herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+}
+
+Group read_whole_group(const std::string& path, const std::string& name) {
+    QuietErrors quiet;
+    Handle file = open_for_reading(path);
+    Handle group(H5Gopen2(file.get(), name.c_str(), H5P_DEFAULT), H5Gclose, "cannot open group");
+    std::vector<std::string> names;
+    check(H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names),
+          "cannot list group");
+    Group out;
+    out.name = name;
+    for (const std::string& entry : names) {
+        const std::string what = "dataset " + name + "/" + entry;
+        Handle set(H5Dopen2(group.get(), entry.c_str(), H5P_DEFAULT), H5Dclose,
+                   "cannot open " + what);
+        Handle type(H5Dget_type(set.get()), H5Tclose, "cannot get type of " + what);
+        const H5T_class_t cls = H5Tget_class(type.get());
+        if (cls == H5T_STRING) {
+            std::string text(H5Tget_size(type.get()), '\0');
+            check(H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()),
+                  "cannot read " + what);
+            text.erase(std::find(text.begin(), text.end(), '\0'), text.end());
+            out.texts[entry] = text;
+            continue;
+        }
+        Handle space(H5Dget_space(set.get()), H5Sclose, "cannot get shape of " + what);
+        std::array<hsize_t, 2> dims{0, 1};
+        const int rank = H5Sget_simple_extent_ndims(space.get());
+        if (rank < 0 || rank > 2)
+            throw std::runtime_error(what + " has rank " + std::to_string(rank));
+        H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+        Dataset d;
+        d.name = entry;
+        d.columns = rank == 2 ? static_cast<int>(dims[1]) : 1;
+        const std::size_t count =
+            rank == 0 ? 1 : static_cast<std::size_t>(dims[0]) * (rank == 2 ? dims[1] : 1);
+        if (cls == H5T_INTEGER) {
+            d.ids.resize(count);
+            if (count)
+                check(H5Dread(set.get(), Hdf5Type<std::int64_t>::memory(), H5S_ALL, H5S_ALL,
+                              H5P_DEFAULT, d.ids.data()),
+                      "cannot read " + what);
+        } else if (cls == H5T_FLOAT) {
+            d.values.resize(count);
+            if (count)
+                check(H5Dread(set.get(), Hdf5Type<double>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                              d.values.data()),
+                      "cannot read " + what);
+        } else {
+            throw std::runtime_error(what + " is neither numbers nor text");
+        }
+        out.datasets.push_back(std::move(d));
+    }
+    return out;
+}
+
 } // namespace
 
 void write_snapshot(const std::string& path, const SnapshotData& data) {
@@ -375,6 +466,14 @@ double read_header_double(const std::string& path, const std::string& attribute)
     } catch (const std::exception& e) {
         throw std::runtime_error("io::read_header_double: " + path + ": Header attribute " +
                                  attribute + ": " + e.what());
+    }
+}
+
+Group read_group(const std::string& path, const std::string& name) {
+    try {
+        return read_whole_group(path, name);
+    } catch (const std::exception& e) {
+        throw std::runtime_error("io::read_group: " + path + ": group " + name + ": " + e.what());
     }
 }
 

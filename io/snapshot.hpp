@@ -26,6 +26,17 @@ struct Dataset {
     bool is_integer() const { return !ids.empty(); }
 };
 
+// A top-level group beside PartType0 (a checkpoint's engine state): datasets
+// of any length, and text entries stored as scalar string datasets (attributes
+// are limited to 64 KiB).
+struct Group {
+    std::string name;
+    std::vector<Dataset> datasets; // values.size() / columns rows each
+    std::map<std::string, std::string> texts;
+
+    const Dataset* find(const std::string& dataset) const;
+};
+
 struct SnapshotData {
     int dimension = 3;
     std::array<double, 3> box_size{1, 1, 1};
@@ -36,6 +47,7 @@ struct SnapshotData {
     std::map<std::string, std::string> parameters;   // resolved configuration
     std::map<std::string, std::string> hydro_scheme; // kernel, hfact, switches
     std::vector<Dataset> datasets;                   // PartType0 fields
+    std::vector<Group> groups;                       // extra groups (checkpoints)
 
     std::size_t particle_count() const;
     void add(std::string name, int columns, std::vector<double> values);
@@ -50,5 +62,8 @@ void write_snapshot(const std::string& path, const SnapshotData& data);
 std::vector<double> read_dataset(const std::string& path, const std::string& name);
 std::vector<std::int64_t> read_ids(const std::string& path, const std::string& name);
 double read_header_double(const std::string& path, const std::string& attribute);
+// Every dataset and text of a top-level group; throws std::runtime_error
+// naming the file and group when it is missing or unreadable.
+Group read_group(const std::string& path, const std::string& name);
 
 } // namespace io

@@ -184,6 +184,16 @@ struct Keep {
     Field from, to;
 };
 
+// State an effect keeps outside the particle store (a random-number
+// generator, mode amplitudes), saved in checkpoints so that a restarted run is
+// bitwise the same as one never stopped. The values are doubles; pack integers
+// losslessly (a 64-bit generator state fits exactly in std::bit_cast<double>).
+struct SavedState {
+    std::string name;
+    std::function<std::vector<double>()> save;
+    std::function<void(const std::vector<double>&)> restore;
+};
+
 enum class Reduce { sum, max, mean };
 
 // One energy.csv column: a per-block partial (sum or max), combined in block order.
@@ -228,6 +238,7 @@ struct Effect {
     std::vector<Output> outputs;
     std::vector<TimestepLimit<Dim>> timestep_limits;
     std::vector<std::pair<std::string, std::string>> scheme; // snapshot HydroScheme attributes
+    std::vector<SavedState> state;                           // checkpointed besides the fields
 };
 
 // Per-block sum and maximum helpers for diagnostics.

@@ -9,6 +9,7 @@
 #include <bitset>
 #include <cstddef>
 #include <initializer_list>
+#include <optional>
 #include <string_view>
 
 namespace physics {
@@ -115,6 +116,13 @@ inline constexpr std::array<FieldInfo, static_cast<std::size_t>(Field::count)> f
 
 constexpr std::string_view field_name(Field f) {
     return field_info[static_cast<std::size_t>(f)].name;
+}
+
+// The field a name belongs to (checkpoints store columns by name).
+constexpr std::optional<Field> field_from_name(std::string_view name) {
+    for (std::size_t k = 0; k < field_info.size(); ++k)
+        if (field_info[k].name == name) return static_cast<Field>(k);
+    return std::nullopt;
 }
 
 // Components of a field; velocity-shaped fields have `velocity_components`.

@@ -23,7 +23,11 @@ namespace apps {
 
 using Parameters = std::map<std::string, std::string>;
 
-int app_main(CLI::App& app, int argc, char** argv, const CommonOptions& opt,
+// With --restart FILE, the configuration recorded in the checkpoint is read
+// first and the command line overrides it (run controls only). Before the body
+// runs, an --out folder holding another run's files is refused unless
+// --overwrite; the folder itself is only touched once the run has started.
+int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
              const std::function<int(const Parameters&)>& body);
 
 // Runs /usr/bin/python3 scripts/<args[0]> args[1...]; warns (does not fail)

@@ -1,5 +1,6 @@
 #include "apps/common/driver.hpp"
 
+#include "apps/common/checkpoint.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "engine/audit.hpp"
 #include "io/atomic_file.hpp"
@@ -7,10 +8,18 @@
 
 #include <tbb/task_arena.h>
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -88,6 +97,25 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
                    "a constant external acceleration g: three numbers gx gy gz")
         ->expected(3)
         ->capture_default_str();
+    app.add_option("--restart", opt.restart,
+                   "continue the run recorded in this checkpoint (OUT/checkpoint.hdf5), bitwise as "
+                   "if never stopped; its configuration is used, and only run controls (--t-end, "
+                   "--out, --threads, --max-steps, checkpoints, output flags) may change");
+    app.add_option("--checkpoint-every", opt.checkpoint_every,
+                   "wall-clock minutes between checkpoints (0: only at the end and on SIGINT, "
+                   "SIGTERM or SIGHUP)")
+        ->check(CLI::Range(0.0, 1e6))
+        ->capture_default_str();
+    app.add_option("--checkpoint-dt", opt.checkpoint_dt,
+                   "simulated time between checkpoints (0: off)")
+        ->check(CLI::Range(0.0, 1e300))
+        ->capture_default_str();
+    app.add_option("--max-steps", opt.max_steps,
+                   "stop after this many steps in all (restarts included), with a checkpoint; 0: "
+                   "no limit")
+        ->capture_default_str();
+    app.add_flag("--overwrite", opt.overwrite,
+                 "replace the files of another run already in --out (they are removed first)");
     app.add_flag("--describe", opt.describe,
                  "print the stages this scene runs with every effect's declared reads and writes, "
                  "and any dead work (a field written and never read); then exit (1 if dead work)");
@@ -204,86 +232,194 @@ void write_trace(const std::string& path, const engine::StageTimers& timers) {
 template <int Dim>
 void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
                     const std::map<std::string, std::string>& parameters) {
-    using engine::Field;
-    const auto& p = sim.particles();
-    const std::size_t n = p.size();
-    io::SnapshotData snap;
-    snap.dimension = Dim;
-    const auto& box = sim.scene().box;
-    for (int d = 0; d < Dim; ++d) {
-        snap.box_size[d] = box.length(d);
-        snap.periodic[d] = box.periodic[d];
-    }
-    snap.time = sim.time();
-    snap.run_name = "spmhd";
-    snap.code_version = "0.1.0";
-    snap.parameters = parameters;
-    snap.hydro_scheme = {{"Kernel function", physics::kernel_name(sim.scene().numerics.kernel)},
-                         {"hfact", std::to_string(sim.hfact())}};
-    // Every other dataset and scheme attribute comes from the effects' declarations.
-    std::vector<double> coords(3 * n, 0.0);
-    for (int d = 0; d < Dim; ++d) {
-        const double* x = p.col(Field::position, d);
-        for (std::size_t i = 0; i < n; ++i) // relative to the box corner, as SWIFT writes them
-            coords[3 * i + d] = x[i] - box.lo[d];
-    }
-    snap.add("Coordinates", 3, std::move(coords));
-    for (const auto& effect : sim.effects()) {
-        for (const auto& [key, value] : effect.scheme)
-            snap.hydro_scheme[key] = value;
-        for (const auto& out : effect.outputs) {
-            const int comps = p.components(out.field);
-            const int columns = comps == 1 ? 1 : 3; // vectors are N x 3 in every dimension
-            std::vector<double> values(static_cast<std::size_t>(columns) * n, 0.0);
-            const double* scale = out.times == Field::count ? nullptr : p.col(out.times);
-            for (int c = 0; c < comps; ++c) {
-                const double* x = p.col(out.field, c);
-                for (std::size_t i = 0; i < n; ++i)
-                    values[static_cast<std::size_t>(columns) * i + c] =
-                        scale ? scale[i] * x[i] : x[i];
-            }
-            snap.add(out.dataset, columns, std::move(values));
-        }
-    }
-    snap.add_ids("ParticleIDs", p.ids());
-    io::write_snapshot(path, snap);
+    io::write_snapshot(path, snapshot_data(sim, parameters));
 }
 
-// --- the run loop ---------------------------------------------------------
-
-template <int Dim>
-void Run<Dim>::log_row(const engine::Simulation<Dim>& sim) {
-    const auto& table = sim.diagnostics();
-    std::ostringstream os;
-    os << std::setprecision(12) << sim.time() << ',' << sim.steps();
-    for (const double v : table.values())
-        os << ',' << v;
-    for (const auto& [name, value] : columns_)
-        os << ',' << value(sim);
-    energy_rows_.push_back(os.str());
-    header_ = "time,step";
-    for (const auto& name : table.names())
-        header_ += "," + name;
-}
-
-template <int Dim>
-void Run<Dim>::write_energy_csv() const {
-    std::string text = header_;
-    for (const auto& column : columns_)
-        text += "," + column.first;
-    text += "\n";
-    for (const auto& r : energy_rows_)
-        text += r + "\n";
-    io::write_text_atomic(opt_.out + "/energy.csv", text);
-}
+// --- signals --------------------------------------------------------------
 
 namespace {
+
+volatile std::sig_atomic_t pending_signal = 0;
+
+extern "C" void remember_signal(int signal) {
+    if (pending_signal != 0) { // a second ^C: stop at once
+        std::signal(signal, SIG_DFL);
+        std::raise(signal);
+    }
+    pending_signal = signal;
+}
+
+// SIGINT, SIGTERM and SIGHUP ask the run loop to checkpoint and stop after
+// the current step; the previous handlers come back afterwards.
+class SignalGuard {
+public:
+    SignalGuard() {
+        pending_signal = 0;
+        struct sigaction action {};
+        action.sa_handler = remember_signal;
+        sigemptyset(&action.sa_mask);
+        action.sa_flags = SA_RESTART;
+        for (std::size_t k = 0; k < signals_.size(); ++k)
+            sigaction(signals_[k], &action, &previous_[k]);
+    }
+    ~SignalGuard() {
+        for (std::size_t k = 0; k < signals_.size(); ++k)
+            sigaction(signals_[k], &previous_[k], nullptr);
+    }
+    SignalGuard(const SignalGuard&) = delete;
+    SignalGuard& operator=(const SignalGuard&) = delete;
+
+private:
+    std::array<int, 3> signals_{SIGINT, SIGTERM, SIGHUP};
+    std::array<struct sigaction, 3> previous_{};
+};
+
+const char* signal_name(int signal) {
+    switch (signal) {
+    case SIGINT:
+        return "SIGINT";
+    case SIGTERM:
+        return "SIGTERM";
+    case SIGHUP:
+        return "SIGHUP";
+    default:
+        return "a signal";
+    }
+}
+
 std::string snapshot_name(const std::string& dir, int index) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "/snapshot_%04d.hdf5", index);
     return dir + buf;
 }
+
+[[noreturn]] void io_fail(const std::string& path, const std::string& what) {
+    throw std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
+}
+
 } // namespace
+
+// --- output folders -------------------------------------------------------
+
+bool is_run_file(const std::string& name) {
+    static const std::vector<std::string> exact{"config.toml", "summary.json", "energy.csv",
+                                                "checkpoint.hdf5"};
+    if (std::find(exact.begin(), exact.end(), name) != exact.end()) return true;
+    return name.rfind("snapshot_", 0) == 0 && name.ends_with(".hdf5");
+}
+
+std::vector<std::string> run_files_in(const std::string& folder) {
+    std::vector<std::string> found;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec)) return found;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
+        if (entry.is_regular_file(ec) && is_run_file(entry.path().filename().string()))
+            found.push_back(entry.path().filename().string());
+    std::sort(found.begin(), found.end());
+    return found;
+}
+
+namespace {
+
+// What an app writes into its folder besides the run files (plots, profiles).
+bool is_app_product(const std::string& name) {
+    return is_run_file(name) || name.ends_with(".png") || name.ends_with(".csv") ||
+           name == "trace.json";
+}
+
+// A temporary file "<name>.tmp.<pid>" whose writer is gone (killed mid-write).
+bool is_stale_temporary(const std::string& name) {
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos) return false;
+    const std::string digits = name.substr(at + 5);
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)) return false;
+    const long pid = std::strtol(digits.c_str(), nullptr, 10);
+    return pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+void prepare_folder(const CommonOptions& opt, bool continuing) {
+    std::error_code ec;
+    std::filesystem::create_directories(opt.out, ec);
+    if (ec)
+        throw std::runtime_error(opt.out + ": cannot create the output folder: " + ec.message());
+    for (const auto& entry : std::filesystem::directory_iterator(opt.out, ec)) {
+        const std::string name = entry.path().filename().string();
+        const bool old_output = opt.overwrite && !continuing && is_app_product(name);
+        if (entry.is_regular_file(ec) && (old_output || is_stale_temporary(name)))
+            std::filesystem::remove(entry.path(), ec);
+    }
+    if (!opt.config_text.empty()) io::write_text_atomic(opt.out + "/config.toml", opt.config_text);
+}
+
+} // namespace
+
+// --- the run loop ---------------------------------------------------------
+
+template <int Dim>
+std::vector<std::pair<double, double>> Run<Dim>::history(const std::string& column) const {
+    for (const auto& c : columns_)
+        if (c.name == column) {
+            std::vector<std::pair<double, double>> out;
+            for (std::size_t k = 0; k < c.values.size(); ++k)
+                out.emplace_back(column_times_[k], c.values[k]);
+            return out;
+        }
+    throw std::out_of_range("energy.csv has no app column '" + column + "'");
+}
+
+// A new energy.csv with its header, or (restart) the old one cut back to the
+// rows the checkpoint had written; then appended row by row.
+template <int Dim>
+void Run<Dim>::open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t keep_rows) {
+    const std::string path = opt_.out + "/energy.csv";
+    std::string header = "time,step";
+    for (const auto& name : sim.diagnostics().names())
+        header += "," + name;
+    for (const auto& column : columns_)
+        header += "," + column.name;
+    std::string text = header + "\n";
+    if (keep_rows > 0) {
+        std::ifstream old(path);
+        std::string line;
+        std::getline(old, line); // the old header
+        std::uint64_t kept = 0;
+        while (kept < keep_rows && std::getline(old, line)) {
+            text += line + "\n";
+            ++kept;
+        }
+        if (kept < keep_rows)
+            std::fprintf(stderr,
+                         "note: %s holds %llu of the %llu rows before the checkpoint; the new "
+                         "rows follow them\n",
+                         path.c_str(), static_cast<unsigned long long>(kept),
+                         static_cast<unsigned long long>(keep_rows));
+        energy_rows_ = kept;
+    }
+    io::write_text_atomic(path, text);
+    energy_.reset(std::fopen(path.c_str(), "a"));
+    if (!energy_) io_fail(path, "cannot open for appending");
+}
+
+template <int Dim>
+void Run<Dim>::log_row(const engine::Simulation<Dim>& sim) {
+    column_times_.push_back(sim.time());
+    for (auto& c : columns_)
+        c.values.push_back(c.value(sim));
+    if (!energy_) return;
+    std::ostringstream os;
+    // 17 digits: the values read back are the values computed.
+    os << std::setprecision(17) << sim.time() << ',' << sim.steps();
+    for (const double v : sim.diagnostics().values())
+        os << ',' << v;
+    for (const auto& c : columns_)
+        os << ',' << c.values.back();
+    os << '\n';
+    const std::string row = os.str();
+    const std::string path = opt_.out + "/energy.csv";
+    if (std::fputs(row.c_str(), energy_.get()) < 0 || std::fflush(energy_.get()) != 0)
+        io_fail(path, "cannot append a row");
+    ++energy_rows_;
+}
 
 template <int Dim>
 RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& final_diagnostics,
@@ -305,7 +441,32 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         throw Described{dead.empty() ? exit_ok : 1};
     }
     const int threads = engine::active_threads();
-    std::filesystem::create_directories(opt_.out);
+    int snap_index = 0;
+    double next_out = std::min(opt_.dt_out, opt_.t_end);
+    std::uint64_t keep_rows = 0;
+    const bool restarting = !opt_.restart.empty();
+    if (restarting) { // everything is read and checked before the folder is touched
+        const Checkpoint cp = read_checkpoint(opt_.restart);
+        if (cp.run.app != app_)
+            throw std::invalid_argument("--restart: " + opt_.restart + " is a checkpoint of " +
+                                        cp.run.app + ", not of " + app_);
+        sim.restore_state(cp.engine);
+        snap_index = cp.run.snapshot_index;
+        next_out = cp.run.next_output;
+        keep_rows = cp.run.energy_rows;
+        outputs_ = nlohmann::json::parse(cp.run.outputs);
+        column_times_ = cp.run.column_times;
+        for (auto& c : columns_)
+            for (const auto& [name, values] : cp.run.columns)
+                if (name == c.name) c.values = values;
+        // A run extended past its old t_end: its last output time is behind it.
+        while (next_out <= sim.time() && next_out < opt_.t_end)
+            next_out = std::min(next_out + opt_.dt_out, opt_.t_end);
+    }
+    const std::filesystem::path checkpoint_in =
+        restarting ? std::filesystem::path(opt_.restart).parent_path() : "";
+    prepare_folder(opt_, restarting && std::filesystem::equivalent(
+                                           checkpoint_in.empty() ? "." : checkpoint_in, opt_.out));
     sim.set_schedule(schedule_from(opt_));
     sim.enable_trace(!opt_.trace.empty());
     nlohmann::json summary = {{"app", app_},
@@ -315,29 +476,63 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
                               {"schedule", opt_.schedule},
                               {"kernel", opt_.kernel},
                               {"parameters", parameters_}};
-    nlohmann::json outputs = nlohmann::json::array();
-    int snap_index = 0;
+    if (restarting)
+        summary["restarted_from"] = {
+            {"file", opt_.restart}, {"step", sim.steps()}, {"time", sim.time()}};
     const auto t_start = clock::now();
     auto last_progress = t_start;
+    auto last_checkpoint = t_start;
+    const std::string checkpoint_path = opt_.out + "/checkpoint.hdf5";
+    const double dt_cp = opt_.checkpoint_dt;
+    double next_checkpoint_time =
+        dt_cp > 0 ? (std::floor(sim.time() / dt_cp + 1e-9) + 1) * dt_cp : 0;
 
     auto output = [&]() {
         if (!opt_.no_snapshots)
             write_snapshot(snapshot_name(opt_.out, snap_index), sim, parameters_);
         nlohmann::json entry = {{"index", snap_index}, {"time", sim.time()}};
         if (on_output) on_output(sim, entry);
-        outputs.push_back(entry);
+        outputs_.push_back(entry);
         ++snap_index;
-        write_energy_csv();
+    };
+    auto checkpoint = [&]() {
+        if (opt_.no_snapshots) return;
+        RunState state;
+        state.app = app_;
+        state.config = opt_.config_text;
+        state.snapshot_index = snap_index;
+        state.next_output = next_out;
+        state.energy_rows = energy_rows_;
+        state.outputs = outputs_.dump();
+        state.column_times = column_times_;
+        for (const auto& c : columns_)
+            state.columns.emplace_back(c.name, c.values);
+        write_checkpoint(checkpoint_path, sim, parameters_, state);
+        last_checkpoint = clock::now();
     };
 
+    SignalGuard signals;
     try {
-        sim.initialise();
-        log_row(sim);
-        output();
-        double next_out = std::min(opt_.dt_out, opt_.t_end);
+        if (restarting) {
+            open_energy_csv(sim, keep_rows);
+        } else {
+            sim.initialise();
+            open_energy_csv(sim, 0);
+            log_row(sim);
+            output();
+        }
         // Stop a hair before t_end so round-off never adds a sliver step.
         const double eps = 1e-12 * opt_.t_end;
+        result.status = "ok";
         while (sim.time() < opt_.t_end - eps) {
+            if (pending_signal != 0) {
+                result.status = "interrupted";
+                break;
+            }
+            if (opt_.max_steps > 0 && sim.steps() >= opt_.max_steps) {
+                result.status = "stopped";
+                break;
+            }
             sim.step(next_out - sim.time());
             log_row(sim);
             if (sim.time() >= next_out - eps) {
@@ -345,6 +540,14 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
                 next_out = std::min(next_out + opt_.dt_out, opt_.t_end);
             }
             const auto now = clock::now();
+            const bool wall_due = opt_.checkpoint_every > 0 &&
+                                  std::chrono::duration<double>(now - last_checkpoint).count() >=
+                                      60.0 * opt_.checkpoint_every;
+            const bool time_due = dt_cp > 0 && sim.time() >= next_checkpoint_time - eps;
+            if (time_due)
+                while (next_checkpoint_time <= sim.time() + eps)
+                    next_checkpoint_time += dt_cp;
+            if (wall_due || time_due) checkpoint();
             if (!opt_.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
                 last_progress = now;
                 const double elapsed = std::chrono::duration<double>(now - t_start).count();
@@ -354,12 +557,29 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
                              sim.steps(), sim.time(), sim.next_dt(), elapsed, eta);
             }
         }
+        if (pending_signal != 0 && result.status == "ok") result.status = "interrupted";
+        checkpoint();
+        if (result.status == "interrupted") {
+            result.exit_code = 128 + pending_signal;
+            result.message = std::string("interrupted by ") + signal_name(pending_signal);
+            std::cerr << "\n"
+                      << app_ << ": " << result.message << " at step " << sim.steps()
+                      << ", t = " << sim.time() << "; continue with --restart " << checkpoint_path
+                      << "\n";
+        } else if (result.status == "stopped") {
+            result.message = "stopped after --max-steps " + std::to_string(opt_.max_steps);
+            std::cerr << app_ << ": " << result.message << " at t = " << sim.time()
+                      << "; continue with --restart " << checkpoint_path
+                      << " (with --max-steps 0 to run on to t_end)\n";
+        }
     } catch (const engine::NumericalError& e) {
         result.exit_code = exit_unstable;
+        result.status = "unstable";
         result.message = e.what();
         std::cerr << "error: run went unstable: " << e.what()
                   << "\n(the last good snapshot is kept: " << snap_index << " written)\n";
     }
+    energy_.reset();
     result.wall_seconds = std::chrono::duration<double>(clock::now() - t_start).count();
     result.steps = sim.steps();
     // The graph time is what the table splits; prologue sweeps are in it too.
@@ -373,13 +593,12 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     summary["density_evaluations_per_particle_step"] =
         static_cast<double>(sim.stats().density_evaluations) /
         (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
-    summary["outputs"] = outputs;
-    summary["status"] = result.exit_code == exit_ok ? "ok" : "unstable";
+    summary["outputs"] = outputs_;
+    summary["status"] = result.status;
     if (!result.message.empty()) summary["error"] = result.message;
     nlohmann::json diag = nlohmann::json::object();
-    if (result.exit_code == exit_ok && final_diagnostics) final_diagnostics(sim, diag);
+    if (result.status == "ok" && final_diagnostics) final_diagnostics(sim, diag);
     summary["diagnostics"] = diag;
-    write_energy_csv();
     io::write_text_atomic(opt_.out + "/summary.json", summary.dump(2));
     if (!opt_.trace.empty()) write_trace(opt_.trace, sim.timers());
     if (!opt_.graph_json.empty()) io::write_text_atomic(opt_.graph_json, sim.graph().to_json());

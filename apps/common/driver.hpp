@@ -13,7 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -30,7 +32,8 @@ struct Described {
 };
 
 struct RunResult {
-    int exit_code = exit_ok;
+    int exit_code = exit_ok; // 128 + the signal number when interrupted
+    std::string status;      // ok, unstable, interrupted, stopped (--max-steps)
     double wall_seconds = 0;
     std::size_t steps = 0;
     std::string message;
@@ -46,9 +49,15 @@ nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int
 void write_trace(const std::string& path, const engine::StageTimers& timers);
 
 // Copies the particle store into a SWIFT-layout snapshot and writes it atomically.
+// (apps/common/checkpoint.hpp writes the same layout plus the engine state.)
 template <int Dim>
 void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
                     const std::map<std::string, std::string>& parameters);
+
+// The files a run writes into its folder (config.toml, summary.json,
+// energy.csv, snapshots, checkpoint.hdf5): another run's, if present.
+bool is_run_file(const std::string& name);
+std::vector<std::string> run_files_in(const std::string& folder);
 
 template <int Dim>
 class Run {
@@ -58,8 +67,11 @@ public:
     Run(CommonOptions opt, std::string app_name, std::map<std::string, std::string> parameters)
         : opt_(std::move(opt)), app_(std::move(app_name)), parameters_(std::move(parameters)) {}
 
-    // Steps sim to opt.t_end; `final_diagnostics` adds the app's numbers to
-    // summary.json; `on_output` runs at every snapshot time.
+    // Steps sim to opt.t_end (or continues from opt.restart); `final_diagnostics`
+    // adds the app's numbers to summary.json once t_end is reached; `on_output`
+    // runs at every snapshot time and may add to the output's summary entry.
+    // Checkpoints at opt.checkpoint_every / checkpoint_dt, at the end, and on
+    // SIGINT, SIGTERM or SIGHUP (then it returns 128 + the signal number).
     RunResult execute(engine::Simulation<Dim>& sim, const Diagnostics& final_diagnostics,
                       const Diagnostics& on_output = {});
 
@@ -67,19 +79,32 @@ public:
     // (for example the Kelvin-Helmholtz mode amplitude).
     using Column = std::function<double(const engine::Simulation<Dim>&)>;
     void add_column(std::string name, Column value) {
-        columns_.push_back({std::move(name), std::move(value)});
+        columns_.push_back({std::move(name), std::move(value), {}});
     }
+    // An app column's value at every step so far, as (time, value); it
+    // survives restarts (the checkpoint holds it), unlike an app's own copy.
+    std::vector<std::pair<double, double>> history(const std::string& column) const;
+    // summary.json's entries of every output so far, restarts included.
+    const nlohmann::json& outputs() const { return outputs_; }
 
 private:
+    struct AppColumn {
+        std::string name;
+        Column value;
+        std::vector<double> values; // one per step
+    };
+    void open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t keep_rows);
     void log_row(const engine::Simulation<Dim>& sim);
-    void write_energy_csv() const;
 
     CommonOptions opt_;
     std::string app_;
     std::map<std::string, std::string> parameters_;
-    std::vector<std::string> energy_rows_;
-    std::string header_; // energy.csv columns: time, step, the scene's diagnostics
-    std::vector<std::pair<std::string, Column>> columns_;
+    std::vector<AppColumn> columns_;
+    std::vector<double> column_times_;
+    nlohmann::json outputs_ = nlohmann::json::array();
+    // energy.csv, appended and flushed row by row: a kill loses at most one row.
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> energy_{nullptr, &std::fclose};
+    std::uint64_t energy_rows_ = 0;
 };
 
 extern template class Run<1>;

@@ -45,6 +45,13 @@ struct CommonOptions {
     bool no_snapshots = false;
     bool describe = false;                   // print the stages and declared fields, then exit
     std::vector<double> body_force{0, 0, 0}; // gx gy gz: a constant external acceleration
+    // Runs that lose nothing (checkpoints, restarts, output folders).
+    std::string restart;          // a checkpoint to continue from
+    double checkpoint_every = 30; // wall minutes between checkpoints; 0: only at the end
+    double checkpoint_dt = 0;     // simulated time between checkpoints; 0: off
+    std::size_t max_steps = 0;    // stop (with a checkpoint) after this many steps; 0: no limit
+    bool overwrite = false;       // replace another run's files in --out
+    std::string config_text;      // not a flag: the resolved config.toml (set by app_main)
 };
 
 void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_meaning);

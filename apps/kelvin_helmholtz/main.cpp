@@ -73,13 +73,18 @@ int main(int argc, char** argv) {
                      mopt.resistivity_switch;
 
         apps::Run<2> driver(opt, "sph-kelvin-helmholtz", params);
-        std::vector<std::pair<double, double>> history; // (t, M) at every step
-        driver.add_column("mode_amplitude", [&history](const engine::Simulation<2>& s) {
-            const double M = kh::mode_amplitude(s.particles());
-            history.emplace_back(s.time(), M);
-            return M;
+        driver.add_column("mode_amplitude", [](const engine::Simulation<2>& s) {
+            return kh::mode_amplitude(s.particles());
         });
-        nlohmann::json at_outputs = nlohmann::json::array();
+        // (t, M) at every step and at every output, from the driver so that
+        // a restarted run has the whole history.
+        auto history = [&driver] { return driver.history("mode_amplitude"); };
+        auto at_outputs = [&driver] {
+            nlohmann::json out = nlohmann::json::array();
+            for (const auto& entry : driver.outputs())
+                out.push_back({entry["time"], entry["mode_amplitude"]});
+            return out;
+        };
         const std::vector<double> targets{0.5, 1.0, 1.5, 2.0};
         std::vector<std::pair<double, double>> reached;
         const auto result = driver.execute(
@@ -93,12 +98,13 @@ int main(int argc, char** argv) {
                     diag["resistivity_switch"] = mopt.resistivity_switch;
                 }
                 diag["particle_mass"] = s.particles().col(engine::Field::mass)[0];
-                diag["mode_amplitude"] = at_outputs; // [t, M] at each output
-                diag["mode_amplitude_initial"] = history.front().second;
+                const auto M_t = history();
+                diag["mode_amplitude"] = at_outputs(); // [t, M] at each output
+                diag["mode_amplitude_initial"] = M_t.front().second;
                 nlohmann::json at = nlohmann::json::object();
                 for (double t : targets)
                     if (t <= s.time() + 1e-9) {
-                        const double M = interpolate(history, t);
+                        const double M = interpolate(M_t, t);
                         reached.emplace_back(t, M);
                         char key[16];
                         std::snprintf(key, sizeof key, "%g", t);
@@ -109,7 +115,6 @@ int main(int argc, char** argv) {
             [&](const auto& s, nlohmann::json& entry) {
                 const double M = kh::mode_amplitude(s.particles());
                 entry["mode_amplitude"] = M;
-                at_outputs.push_back({s.time(), M});
             });
         if (result.exit_code != apps::exit_ok) return result.exit_code;
         std::string line;
@@ -118,11 +123,12 @@ int main(int argc, char** argv) {
             std::snprintf(buf, sizeof buf, "%sM(%g) = %.4g", line.empty() ? "" : ", ", t, M);
             line += buf;
         };
-        add(0.0, history.front().second);
+        const auto M_t = history();
+        add(0.0, M_t.front().second);
         for (const auto& [t, M] : reached)
             add(t, M);
         if (reached.empty() || reached.back().first < sim.time() - 1e-9)
-            add(sim.time(), history.back().second);
+            add(sim.time(), M_t.back().second);
         std::printf("Kelvin-Helmholtz (%s): %s; wall %.1f s\n", label.c_str(), line.c_str(),
                     result.wall_seconds);
         if (!opt.no_plot)

@@ -28,13 +28,15 @@ int main(int argc, char** argv) {
         const double hfact = apps::hfact_from(opt);
         engine::Simulation<2> sim(scene, apps::orszag_tang::make_vortex(opt.n, hfact));
         apps::Run<2> driver(opt, "sph-orszag-tang", params);
-        nlohmann::json emag = nlohmann::json::array();
         const auto result = driver.execute(
             sim,
             [&](const auto& s, nlohmann::json& diag) {
                 const auto e0 = apps::orszag_tang::analytic_initial_energies();
                 diag["initial_energies_analytic"] = {
                     {"kinetic", e0.kinetic}, {"magnetic", e0.magnetic}, {"thermal", e0.thermal}};
+                nlohmann::json emag = nlohmann::json::array();
+                for (const auto& entry : driver.outputs()) // restarts included
+                    emag.push_back({entry["time"], entry["magnetic_energy"]});
                 diag["magnetic_energy"] = emag;
                 diag["resistivity_switch"] = mopt.resistivity_switch;
                 std::printf("Orszag-Tang (%s): E_mag at t = %.3g is %.5f\n",
@@ -50,7 +52,6 @@ int main(int argc, char** argv) {
                 entry["kinetic_energy"] = g["kinetic"];
                 entry["thermal_energy"] = g["thermal"];
                 entry["divb_error_mean"] = g["divb_error_mean"];
-                emag.push_back({s.time(), g["magnetic"]});
             });
         return result.exit_code;
     });
