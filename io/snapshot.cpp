@@ -341,6 +341,58 @@ double read_first_header_value(const std::string& path, const std::string& attri
     return values.front();
 }
 
+// ---- reading: shapes and attribute arrays (for checking input files) -------
+
+// True when `name` (a path inside the file, e.g. "PartType0/Masses") exists;
+// H5Lexists is asked one path component at a time, as it requires.
+bool path_exists(hid_t file, const std::string& name) {
+    std::size_t end = 0;
+    while (end != std::string::npos) {
+        end = name.find('/', end + 1);
+        const std::string prefix = name.substr(0, end);
+        const htri_t exists = H5Lexists(file, prefix.c_str(), H5P_DEFAULT);
+        if (exists < 0) hdf5_fail("cannot look up " + prefix);
+        if (exists == 0) return false;
+    }
+    return true;
+}
+
+std::optional<std::vector<std::size_t>> dataset_shape(const std::string& path,
+                                                      const std::string& name) {
+    QuietErrors quiet;
+    Handle file = open_for_reading(path);
+    const std::string full = "PartType0/" + name;
+    if (!path_exists(file.get(), full)) return std::nullopt;
+    Handle set(H5Dopen2(file.get(), full.c_str(), H5P_DEFAULT), H5Dclose, "cannot open dataset");
+    Handle space(H5Dget_space(set.get()), H5Sclose, "cannot get size");
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank < 0) hdf5_fail("cannot get rank");
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+    if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
+        hdf5_fail("cannot get shape");
+    return std::vector<std::size_t>(dims.begin(), dims.end());
+}
+
+std::optional<std::vector<double>>
+attribute_values(const std::string& path, const std::string& object, const std::string& attribute) {
+    QuietErrors quiet;
+    Handle file = open_for_reading(path);
+    if (!path_exists(file.get(), object)) return std::nullopt;
+    const htri_t exists =
+        H5Aexists_by_name(file.get(), object.c_str(), attribute.c_str(), H5P_DEFAULT);
+    if (exists < 0) hdf5_fail("cannot look up attribute");
+    if (exists == 0) return std::nullopt;
+    Handle attr(
+        H5Aopen_by_name(file.get(), object.c_str(), attribute.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+        H5Aclose, "cannot open attribute");
+    const H5T_class_t cls = type_class(H5Aget_type(attr.get()), "cannot get type");
+    if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw std::runtime_error("not numeric");
+    std::vector<double> values(element_count(H5Aget_space(attr.get()), "cannot get size"));
+    if (!values.empty())
+        check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, values.data()), "cannot read");
+    return values;
+}
+
 } // namespace
 
 void write_snapshot(const std::string& path, const SnapshotData& data) {
@@ -374,6 +426,35 @@ double read_header_double(const std::string& path, const std::string& attribute)
         return read_first_header_value(path, attribute);
     } catch (const std::exception& e) {
         throw std::runtime_error("io::read_header_double: " + path + ": Header attribute " +
+                                 attribute + ": " + e.what());
+    }
+}
+
+bool is_hdf5_file(const std::string& path) {
+    QuietErrors quiet;
+#if H5_VERSION_GE(1, 12, 0)
+    return H5Fis_accessible(path.c_str(), H5P_DEFAULT) > 0;
+#else
+    return H5Fis_hdf5(path.c_str()) > 0;
+#endif
+}
+
+std::optional<std::vector<std::size_t>> read_dataset_shape(const std::string& path,
+                                                           const std::string& name) {
+    try {
+        return dataset_shape(path, name);
+    } catch (const std::exception& e) {
+        throw std::runtime_error("io::read_dataset_shape: " + path + ": dataset PartType0/" + name +
+                                 ": " + e.what());
+    }
+}
+
+std::optional<std::vector<double>>
+read_attribute(const std::string& path, const std::string& object, const std::string& attribute) {
+    try {
+        return attribute_values(path, object, attribute);
+    } catch (const std::exception& e) {
+        throw std::runtime_error("io::read_attribute: " + path + ": " + object + " attribute " +
                                  attribute + ": " + e.what());
     }
 }

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,5 +51,18 @@ void write_snapshot(const std::string& path, const SnapshotData& data);
 std::vector<double> read_dataset(const std::string& path, const std::string& name);
 std::vector<std::int64_t> read_ids(const std::string& path, const std::string& name);
 double read_header_double(const std::string& path, const std::string& attribute);
+
+// Checking an input file before reading it (sph-run's --ics).
+// True when `path` exists and is an HDF5 file.
+bool is_hdf5_file(const std::string& path);
+// The dimensions of PartType0/<name> ({} for a scalar dataset); nullopt when
+// there is no such dataset. Throws std::runtime_error when the file cannot be read.
+std::optional<std::vector<std::size_t>> read_dataset_shape(const std::string& path,
+                                                           const std::string& name);
+// Every value of the numeric attribute `attribute` of the group `object`
+// (e.g. "Header", "BoxSize"), converted to double; nullopt when the group or
+// the attribute is absent.
+std::optional<std::vector<double>>
+read_attribute(const std::string& path, const std::string& object, const std::string& attribute);
 
 } // namespace io

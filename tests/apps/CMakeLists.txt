@@ -21,3 +21,14 @@ spmhd_test(test_switch_problems test_switches.cpp)
 add_test(NAME dead_work_audit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_dead_work.sh
                                       ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(dead_work_audit PROPERTIES TIMEOUT 300)
+
+# sph-run: bad initial-conditions files refused (exit 2, file, dataset and
+# index named), other apps' snapshots run, and sph-sod reproduced from its own
+# t = 0 snapshot.
+spmhd_test(test_initial_conditions test_initial_conditions.cpp)
+target_link_libraries(test_initial_conditions PRIVATE spmhd_run)
+add_test(NAME sph_run_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_run.sh $<TARGET_FILE:sph-run>
+                 $<TARGET_FILE:sph-sod> $<TARGET_FILE:sph-orszag-tang>
+                 ${CMAKE_CURRENT_BINARY_DIR}/sph-run)
+set_tests_properties(sph_run_cli PROPERTIES TIMEOUT 300)
