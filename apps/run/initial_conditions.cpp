@@ -87,6 +87,21 @@ std::vector<double> read_checked(const IcsHeader& h, const std::string& name, st
     return values;
 }
 
+// A vector dataset: N x 3, or N in a 1D file (apps::write_snapshot writes a
+// one-component vector, 1D hydro velocities, as a scalar); returned as N x 3.
+std::vector<double> read_vector(const IcsHeader& h, const std::string& name,
+                                const std::string& why) {
+    const auto shape = shape_of(h.path, name);
+    const bool scalar_like =
+        shape && (shape->size() == 1 || (shape->size() == 2 && (*shape)[1] == 1));
+    if (h.dimension != 1 || !scalar_like) return read_checked(h, name, 3, why);
+    const auto x = read_checked(h, name, 1, why);
+    std::vector<double> v(3 * x.size(), 0.0);
+    for (std::size_t i = 0; i < x.size(); ++i)
+        v[3 * i] = x[i];
+    return v;
+}
+
 void require_positive(const IcsHeader& h, const std::string& name,
                       const std::vector<double>& values) {
     for (std::size_t i = 0; i < values.size(); ++i)
@@ -106,6 +121,89 @@ void require_zero_past(const IcsHeader& h, const std::string& name, const std::v
                                    " has " + element(name, i, 3, c) + " = " + number(v[3 * i + c]) +
                                    " but the file is " + std::to_string(h.dimension) + "D (" + why +
                                    ")");
+}
+
+// A starting h for the density iteration where the file has none:
+// h = hfact (m / rho_guess)^(1/d), rho_guess the mass in the 3^d cells around
+// the particle's cell over their volume, on a grid of cells the size of the
+// mean spacing (V / N)^(1/d) times 4^(1/d) (about 4 particles a cell). The
+// mean spacing alone is not enough: the engine's start-up lets h grow about
+// 1.15x per neighbour rebuild for 8 rebuilds (engine/simulation.cpp), and the
+// right state of a Sod tube, 8 times sparser in 1D, needs 4.5x.
+template <int Dim>
+std::vector<double> guess_smoothing_lengths(const std::vector<double>& x,
+                                            const std::vector<double>& m, const IcsHeader& h,
+                                            double hfact) {
+    const std::size_t n = m.size();
+    std::array<double, Dim> lo{}, length{};
+    double volume = 1.0;
+    for (int d = 0; d < Dim; ++d) {
+        lo[d] = 0.0;
+        length[d] = h.box_size[d];
+        if (!h.periodic) { // the particles' extent: they need not fill the box
+            double a = x[d], b = x[d];
+            for (std::size_t i = 0; i < n; ++i)
+                a = std::min(a, x[3 * i + d]), b = std::max(b, x[3 * i + d]);
+            if (b > a) lo[d] = a, length[d] = b - a;
+        }
+        volume *= length[d];
+    }
+    const double cell = std::pow(4.0 * volume / static_cast<double>(n), 1.0 / Dim);
+    std::array<std::size_t, Dim> cells{};
+    std::size_t total = 1;
+    for (int d = 0; d < Dim; ++d) {
+        cells[d] = std::max<std::size_t>(1, static_cast<std::size_t>(length[d] / cell));
+        total *= cells[d];
+    }
+    auto cell_of = [&](std::size_t i, int d) {
+        const double f = (x[3 * i + d] - lo[d]) / length[d];
+        const auto c = static_cast<long>(std::floor(f * static_cast<double>(cells[d])));
+        return static_cast<std::size_t>(std::clamp<long>(c, 0, static_cast<long>(cells[d]) - 1));
+    };
+    auto flat = [&](const std::array<std::size_t, Dim>& c) {
+        std::size_t k = 0;
+        for (int d = Dim - 1; d >= 0; --d)
+            k = k * cells[d] + c[d];
+        return k;
+    };
+    std::vector<double> mass(total, 0.0);
+    std::vector<std::array<std::size_t, Dim>> home(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int d = 0; d < Dim; ++d)
+            home[i][d] = cell_of(i, d);
+        mass[flat(home[i])] += m[i];
+    }
+    double cell_volume = 1.0;
+    int offsets = 1;
+    for (int d = 0; d < Dim; ++d) {
+        cell_volume *= length[d] / static_cast<double>(cells[d]);
+        offsets *= 3;
+    }
+    std::vector<double> hs(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        double sum = 0.0;
+        int used = 0;
+        for (int o = 0; o < offsets; ++o) {
+            std::array<std::size_t, Dim> nb{};
+            bool inside = true;
+            for (int d = 0, rest = o; d < Dim; ++d, rest /= 3) {
+                const long nc = static_cast<long>(cells[d]);
+                long c = static_cast<long>(home[i][d]) + rest % 3 - 1;
+                if (c < 0 || c >= nc) {
+                    // Wrapped across a periodic box with at least 3 cells; else left out.
+                    if (!h.periodic || nc < 3) inside = false;
+                    c = (c + nc) % nc;
+                }
+                nb[d] = static_cast<std::size_t>(c);
+            }
+            if (!inside) continue;
+            sum += mass[flat(nb)];
+            ++used;
+        }
+        const double rho = sum / (used * cell_volume); // > 0: the particle's own cell counts
+        hs[i] = hfact * std::pow(m[i] / rho, 1.0 / Dim);
+    }
+    return hs;
 }
 
 } // namespace
@@ -223,7 +321,7 @@ InitialConditions<Dim> read_initial_conditions(const IcsHeader& h, const IcsRequ
                            number(x[3 * dup->first]) + ", " + number(x[3 * dup->first + 1]) + ", " +
                            number(x[3 * dup->first + 2]) + ")");
 
-    const auto v = read_checked(h, "Velocities", 3, "particle velocities");
+    const auto v = read_vector(h, "Velocities", "particle velocities");
     if (!request.mhd)
         require_zero_past(h, "Velocities", v, Dim,
                           "only MHD scenes carry 3 velocity components in 1D and 2D");
@@ -238,11 +336,7 @@ InitialConditions<Dim> read_initial_conditions(const IcsHeader& h, const IcsRequ
             hi = engine_h_from_file(hi);
         ics.smoothing_lengths_from_file = true;
     } else {
-        // The mean spacing (V / N)^(1/d) as the guess the density iteration starts from.
-        double volume = 1.0;
-        for (int d = 0; d < Dim; ++d)
-            volume *= h.box_size[d];
-        hs.assign(n, hfact * std::pow(volume / static_cast<double>(n), 1.0 / Dim));
+        hs = guess_smoothing_lengths<Dim>(x, m, h, hfact);
     }
 
     std::vector<double> u;

@@ -86,13 +86,13 @@ TEST(InitialConditions, ReadsASnapshotIntoTheEngineStore) {
     EXPECT_TRUE(ics.smoothing_lengths_from_file);
 }
 
-TEST(InitialConditions, GuessesSmoothingLengthsFromTheMeanSpacing) {
+TEST(InitialConditions, GuessesSmoothingLengthsFromTheLocalDensity) {
     const std::string path = write_lattice("no_h.hdf5", false);
     const auto header = apps::run::read_ics_header(path, {});
     EXPECT_FALSE(header.has_smoothing_lengths);
     const auto ics = apps::run::read_initial_conditions<2>(header, {}, 1.2);
     EXPECT_FALSE(ics.smoothing_lengths_from_file);
-    // V / N = 2 / 16: spacing sqrt(1/8).
+    // A uniform lattice: rho_guess = 1 (2 x 1 cells of 8 particles), m / rho = 1/8.
     EXPECT_DOUBLE_EQ(ics.particles.col(Field::smoothing_length)[0], 1.2 * std::sqrt(0.125));
 }
 

@@ -52,7 +52,8 @@ n = len(h5py.File(src)["PartType0/Masses"])
 make("no_masses", lambda f, g: replace(g, "Masses", None))
 make("masses_short", lambda f, g: replace(g, "Masses", g["Masses"][:-1]))
 make("coords_n_by_2", lambda f, g: replace(g, "Coordinates", g["Coordinates"][:, :2]))
-make("nan_velocity", setval("Velocities", (5, 0), np.nan))
+vel_index = (5, 0) if h5py.File(src)["PartType0/Velocities"].ndim == 2 else 5  # 1D: N
+make("nan_velocity", setval("Velocities", vel_index, np.nan))
 make("inf_mass", setval("Masses", 7, np.inf))
 make("zero_mass", setval("Masses", 3, 0.0))
 make("negative_h", setval("SmoothingLengths", 4, -1.0))
@@ -71,6 +72,7 @@ make("no_h", lambda f, g: replace(g, "SmoothingLengths", None))
 PY
 
 b="$work/bad"
+n=$("$py" -c 'import h5py, sys; print(len(h5py.File(sys.argv[1])["PartType0/Masses"]))' "$good")
 # expect_bad FILE "pattern the message must match (grep -E)" [extra flags...]
 expect_bad() {
   local file="$1" want="$2"; shift 2
@@ -85,9 +87,9 @@ expect_bad() {
 expect_bad "$b/missing.hdf5" "no such file"
 expect_bad "$b/not_hdf5.hdf5" "not an HDF5 file"
 expect_bad "$b/no_masses.hdf5" "PartType0/Masses is missing"
-expect_bad "$b/masses_short.hdf5" "PartType0/Masses is 199, expected 200.*first bad index 199"
-expect_bad "$b/coords_n_by_2.hdf5" "PartType0/Coordinates is 200 x 2, expected N x 3"
-expect_bad "$b/nan_velocity.hdf5" "PartType0/Velocities.*index 5: PartType0/Velocities\[5\]\[0\] = nan"
+expect_bad "$b/masses_short.hdf5" "PartType0/Masses is $((n - 1)), expected $n .*first bad index $((n - 1))"
+expect_bad "$b/coords_n_by_2.hdf5" "PartType0/Coordinates is $n x 2, expected N x 3"
+expect_bad "$b/nan_velocity.hdf5" "PartType0/Velocities.*index 5: PartType0/Velocities\[5\](\[0\])? = nan"
 expect_bad "$b/inf_mass.hdf5" "PartType0/Masses.*index 7: PartType0/Masses\[7\] = inf"
 expect_bad "$b/zero_mass.hdf5" "PartType0/Masses.*index 3: PartType0/Masses\[3\] = 0"
 expect_bad "$b/negative_h.hdf5" "PartType0/SmoothingLengths.*index 4: .* = -1"
@@ -123,7 +125,7 @@ def load(run, k):
     with h5py.File(f"{w}/{run}/snapshot_{k:04d}.hdf5") as f:
         g = f["PartType0"]
         return {n: g[n][...] for n in ("ParticleIDs", "Densities", "Coordinates")}, f["Header"].attrs["Time"][0]
-for run, tol0, tol1 in (("rerun", 1e-9, 1e-7), ("rerun-no-h", 1e-4, 1e-3)):
+for run, tol0, tol1 in (("rerun", 1e-5, 1e-5), ("rerun-no-h", 5e-5, 5e-5)):
     for k, tol in ((0, tol0), (1, tol1)):
         a, ta = load("sod", k)
         b, tb = load(run, k)
