@@ -69,6 +69,7 @@ def empty(f, g):
         replace(g, name, np.zeros((0,) + d.shape[1:], d.dtype))
 make("zero_particles", empty)
 make("no_h", lambda f, g: replace(g, "SmoothingLengths", None))
+make("duplicate_ids", setval("ParticleIDs", 11, 4))
 PY
 
 b="$work/bad"
@@ -99,6 +100,7 @@ expect_bad "$b/no_u.hdf5" "PartType0/InternalEnergies is missing"
 expect_bad "$b/negative_u.hdf5" "PartType0/InternalEnergies.*index 8: .* = -1"
 expect_bad "$b/no_boxsize.hdf5" "Header attribute BoxSize is missing"
 expect_bad "$b/zero_particles.hdf5" "PartType0/Coordinates has zero particles"
+expect_bad "$b/duplicate_ids.hdf5" "PartType0/ParticleIDs: particles 4 and 11 share the id 4"
 expect_bad "$good" "PartType0/MagneticFluxDensities is missing" --mhd
 # Flags that mean nothing for the scene are refused too.
 out=$("$run" --ics "$good" --alpha-b 0.5 --out "$work/bad-run" 2>&1); rc=$?
@@ -109,6 +111,12 @@ out=$("$run" --out "$work/bad-run" 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$out" | grep -q -- "--ics" || fail "no --ics: exit $rc: $out"
 
 # ---- physics: sph-run on sph-sod's t = 0 snapshot is sph-sod ------------
+# Not bitwise: the snapshot holds h as sph-sod's start-up density iteration
+# left it (converged to h_tolerance = 1e-4), and sph-run's start-up iterates
+# again from there, moving h (and rho) by a few 1e-6; the positions are also
+# shifted by the box corner (-1 in sph-sod, 0 here), which changes round-off.
+# Particle order and IDs agree, so densities are compared particle by particle
+# to 1e-5 (measured: 3e-6 at t = 0, 1e-7 at t = 0.02).
 "$run" --ics "$good" --gamma 1.4 "${sod_flags[@]}" --out "$work/rerun" > "$work/rerun.log" 2>&1 \
   || fail "sph-run on the sod snapshot failed: $(cat "$work/rerun.log")"
 # Without SmoothingLengths the guess and the density iteration find the same h.
