@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,5 +66,18 @@ double read_header_double(const std::string& path, const std::string& attribute)
 // Every dataset and text of a top-level group; throws std::runtime_error
 // naming the file and group when it is missing or unreadable.
 Group read_group(const std::string& path, const std::string& name);
+
+// Checking an input file before reading it (sph-run's --ics).
+// True when `path` exists and is an HDF5 file.
+bool is_hdf5_file(const std::string& path);
+// The dimensions of PartType0/<name> ({} for a scalar dataset); nullopt when
+// there is no such dataset. Throws std::runtime_error when the file cannot be read.
+std::optional<std::vector<std::size_t>> read_dataset_shape(const std::string& path,
+                                                           const std::string& name);
+// Every value of the numeric attribute `attribute` of the group `object`
+// (e.g. "Header", "BoxSize"), converted to double; nullopt when the group or
+// the attribute is absent.
+std::optional<std::vector<double>>
+read_attribute(const std::string& path, const std::string& object, const std::string& attribute);
 
 } // namespace io
