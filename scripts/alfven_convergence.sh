@@ -21,7 +21,7 @@ app=build/bin/sph-alfven-wave
 mkdir -p "$out"
 echo "n,l1_B_perp,l1_v_perp,wall_seconds" > "$out/convergence.csv"
 for n in $sizes; do
-  "$app" --dim "$dim" --kernel "$kernel" --n "$n" --out "$out/n$n" --no-snapshots --quiet \
+  "$app" --dim "$dim" --kernel "$kernel" --n "$n" --out "$out/n$n" --overwrite --no-snapshots --quiet \
     "${extra[@]}" > "$out/n$n.log"
   /usr/bin/python3 -c "
 import json; s = json.load(open('$out/n$n/summary.json'))

@@ -5,6 +5,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-./build/bin/sph-orszag-tang --n 128 --resistivity-switch tp13 --out out/orszag-tang "$@"
+./build/bin/sph-orszag-tang --n 128 --resistivity-switch tp13 --out out/orszag-tang --overwrite "$@"
 echo "demo: maps in out/orszag-tang/orszag-tang-maps.png, E_mag(t) in out/orszag-tang/orszag-tang-emag.png,"
 echo "      numbers in out/orszag-tang/summary.json and energy.csv"

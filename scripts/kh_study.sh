@@ -30,7 +30,7 @@ for n in $sizes; do
       dir="$out/n$n-$v-$c"
       echo "kh_study: n = $n, viscosity $v, conductivity $c -> $dir"
       if ! "$app" --n "$n" --t-end "$t_end" --viscosity-switch "$v" --conductivity-switch "$c" \
-          --out "$dir" --quiet --no-plot "${extra[@]}" > "$dir.log" 2>&1; then
+          --out "$dir" --overwrite --quiet --no-plot "${extra[@]}" > "$dir.log" 2>&1; then
         echo "kh_study: run failed (see $dir.log)"
       fi
       runs+=("$dir"); labels+=("n$n $v/$c")

@@ -32,3 +32,10 @@ add_test(NAME sph_run_cli
                  $<TARGET_FILE:sph-sod> $<TARGET_FILE:sph-orszag-tang>
                  ${CMAKE_CURRENT_BINARY_DIR}/sph-run)
 set_tests_properties(sph_run_cli PROPERTIES TIMEOUT 300)
+
+# Checkpoints and restarts: bitwise for every app, SIGINT and SIGKILL (issue 9).
+add_test(NAME restart_bitwise
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 ${PROJECT_SOURCE_DIR}/scripts/compare_checkpoints.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/restart)
+set_tests_properties(restart_bitwise PROPERTIES TIMEOUT 600)

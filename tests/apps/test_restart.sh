@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# Restarts are bitwise: for every app, 20 steps straight and 10 steps +
+# --restart + 10 more give identical state (every dataset of the final
+# checkpoint, energy.csv byte for byte). Then the ways a run can be stopped:
+# SIGINT (checkpoint, summary "interrupted", timing table, exit 130) and
+# SIGKILL at random moments with frequent checkpoints; either way a restart
+# ends in the same state as the uninterrupted run.
+#
+#   test_restart.sh BIN_DIR COMPARE_SCRIPT WORK
+set -u
+bin="$1"; compare="$2"; work="$3"
+py=/usr/bin/python3
+rm -rf "$work"; mkdir -p "$work"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+quiet=(--no-plot --quiet --threads 2)
+
+# name | app | its flags (small, a few seconds at most)
+cases=(
+  "sod|sph-sod|--n 200 --viscosity-switch cd10 --conductivity-switch tp"
+  "sod3d|sph-sod|--dim 3 --n 32 --kernel wendland-c2 --hfact 1.7"
+  "brio-wu|sph-brio-wu|--n 200 --resistivity-switch tp13"
+  "ryu-jones|sph-ryu-jones|--case 2a --n 200 --resistivity-switch pm05"
+  "alfven2d|sph-alfven-wave|--n 16 --viscosity-switch mm97"
+  "alfven3d|sph-alfven-wave|--dim 3 --n 12"
+  "orszag-tang|sph-orszag-tang|--n 24"
+  "kelvin-helmholtz|sph-kelvin-helmholtz|--n 24 --viscosity-switch tp --conductivity-switch price08"
+  "kh-mhd|sph-kelvin-helmholtz|--n 24 --mhd --bx 0.1"
+)
+for c in "${cases[@]}"; do
+  IFS='|' read -r name app flags <<< "$c"
+  read -ra f <<< "$flags"
+  d="$work/$name"
+  "$bin/$app" "${f[@]}" "${quiet[@]}" --max-steps 20 --out "$d/straight" > "$d.straight.log" 2>&1 \
+    || { fail "$name: the straight run failed: $(tail -3 "$d.straight.log")"; continue; }
+  "$bin/$app" "${f[@]}" "${quiet[@]}" --max-steps 10 --out "$d/split" > "$d.first.log" 2>&1 \
+    || { fail "$name: the first half failed: $(tail -3 "$d.first.log")"; continue; }
+  # The second half reads its configuration from the checkpoint alone.
+  "$bin/$app" --restart "$d/split/checkpoint.hdf5" --max-steps 20 "${quiet[@]}" > "$d.second.log" 2>&1 \
+    || { fail "$name: the restart failed: $(tail -3 "$d.second.log")"; continue; }
+  why=$("$py" "$compare" "$d/straight/checkpoint.hdf5" "$d/split/checkpoint.hdf5") \
+    || fail "$name: 20 steps straight and 10 + restart + 10 differ: $why"
+  cmp -s "$d/straight/energy.csv" "$d/split/energy.csv" || fail "$name: energy.csv differs after the restart"
+  steps_of() { "$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" "$1"; }
+  steps=$(steps_of "$d/split/summary.json"); want=$(steps_of "$d/straight/summary.json")
+  [ "$steps" = "$want" ] && [ "$steps" -gt 10 ] || fail "$name: the restarted run ended at step $steps, not $want"
+  echo "$name: 20 steps straight = 10 + restart + 10, bitwise"
+done
+
+# A restart refuses to change the physics, and a checkpoint of another app.
+d="$work/sod/split"
+out=$("$bin/sph-sod" --restart "$d/checkpoint.hdf5" --alpha 0.5 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q -- "--alpha" || fail "--restart with --alpha: rc $rc: $out"
+out=$("$bin/sph-brio-wu" --restart "$d/checkpoint.hdf5" "${quiet[@]}" --out "$work/other" 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "sph-sod" || fail "sph-brio-wu restarting sph-sod's checkpoint: rc $rc: $out"
+out=$("$bin/sph-sod" --restart "$work/nothing.hdf5" 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "nothing.hdf5" || fail "--restart of a missing file: rc $rc: $out"
+[ -e "$work/other" ] && fail "a refused restart created its --out folder"
+
+# ---- SIGINT and SIGKILL on a run of a few seconds ------------------------
+long=(--n 48 --t-end 0.5 --dt-out 0.1 "${quiet[@]}")
+"$bin/sph-orszag-tang" "${long[@]}" --out "$work/whole" > "$work/whole.log" 2>&1 \
+  || fail "the uninterrupted run failed: $(tail -3 "$work/whole.log")"
+final=snapshot_0005.hdf5
+[ -s "$work/whole/$final" ] || fail "the uninterrupted run wrote no $final"
+
+"$bin/sph-orszag-tang" "${long[@]}" --out "$work/int" > "$work/int.log" 2>&1 &
+pid=$!
+sleep 1.5
+kill -INT $pid
+wait $pid; rc=$?
+if [ $rc -eq 0 ]; then
+  echo "note: the run ended before SIGINT arrived; the SIGINT checks are skipped"
+else
+  [ $rc -eq 130 ] || fail "SIGINT: exit $rc, not 130"
+  grep -q "interrupted by SIGINT" "$work/int.log" || fail "SIGINT: no message: $(tail -3 "$work/int.log")"
+  grep -q "us/part/step" "$work/int.log" || fail "SIGINT: no timing table"
+  "$py" - "$work/int" <<'PY' || fail "SIGINT: summary.json is not marked interrupted"
+import json, sys
+s = json.load(open(f"{sys.argv[1]}/summary.json"))
+assert s["status"] == "interrupted", s["status"]
+PY
+  "$bin/sph-orszag-tang" --restart "$work/int/checkpoint.hdf5" "${quiet[@]}" > "$work/int2.log" 2>&1 \
+    || fail "restart after SIGINT failed: $(tail -3 "$work/int2.log")"
+  why=$("$py" "$compare" "$work/whole/$final" "$work/int/$final") \
+    || fail "SIGINT + restart differs from the uninterrupted run: $why"
+  cmp -s "$work/whole/energy.csv" "$work/int/energy.csv" || fail "SIGINT + restart: energy.csv differs"
+  echo "SIGINT: exit 130, summary interrupted, restart bitwise equal to the uninterrupted run"
+fi
+
+# SIGKILL three times at random moments, with a checkpoint every ~0.1 s of wall time.
+kill_dir="$work/kill"
+"$bin/sph-orszag-tang" "${long[@]}" --checkpoint-every 0.0015 --out "$kill_dir" > "$work/kill.log" 2>&1 &
+pid=$!
+for k in 1 2 3; do
+  sleep "0.$((RANDOM % 6 + 4))"
+  kill -KILL $pid 2> /dev/null
+  wait $pid 2> /dev/null
+  [ -s "$kill_dir/checkpoint.hdf5" ] || { fail "no checkpoint after SIGKILL $k"; break; }
+  "$bin/sph-orszag-tang" --restart "$kill_dir/checkpoint.hdf5" --checkpoint-every 0.0015 "${quiet[@]}" \
+    >> "$work/kill.log" 2>&1 &
+  pid=$!
+done
+wait $pid || fail "the last restart after SIGKILL failed: $(tail -3 "$work/kill.log")"
+why=$("$py" "$compare" "$work/whole/$final" "$kill_dir/$final") \
+  || fail "SIGKILL x3 + restarts differ from the uninterrupted run: $why"
+cmp -s "$work/whole/energy.csv" "$kill_dir/energy.csv" || fail "SIGKILL + restarts: energy.csv differs"
+ls "$kill_dir" | grep -q '\.tmp\.' && fail "a killed writer's temporary file was not cleaned up"
+echo "SIGKILL x3 with restarts: $(grep -c . "$kill_dir/energy.csv") energy.csv lines, final state bitwise equal"
+
+[ $failures -eq 0 ] && echo "test_restart: all checks passed"
+exit $((failures > 0))
