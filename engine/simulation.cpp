@@ -2,6 +2,8 @@
 
 #include "engine/scene_effects.hpp"
 
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +14,21 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::int64_t ns_of(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+
+// A phase run by the calling thread outside the graph (neighbour rebuild,
+// drift): one trace event from t0 to now, with the step number.
+void record_phase(StageTimers& timers, const char* name, std::uint64_t step,
+                  std::chrono::steady_clock::time_point t0) {
+    if (!timers.keep_events) return;
+    const std::int64_t end = ns_of(std::chrono::steady_clock::now());
+    const int thread = tbb::this_task_arena::current_thread_index();
+    timers.record({name, 0, step, ns_of(t0) - timers.origin_ns(), end - timers.origin_ns(),
+                   thread < 0 ? 0 : thread});
 }
 
 double resolved_hfact(const NumericsConfig& num) {
@@ -98,6 +115,7 @@ void Simulation<Dim>::rebuild_neighbours() {
     refresh_columns();
     graph_.build(plan_.stages(), neighbours_.halos());
     ++stats_.rebuilds;
+    record_phase(timers_, "neighbours", steps_, t0);
     timers_.add("neighbours", seconds_since(t0) * active_threads());
 }
 
@@ -168,6 +186,7 @@ double Simulation<Dim>::step(double dt_max) {
         throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
                              " in stage 'drift' at step " + std::to_string(steps_) +
                              ": particle id " + std::to_string(p_.ids()[bad.particle]));
+    record_phase(timers_, "drift", steps_, t0);
     timers_.add("drift", seconds_since(t0) * active_threads());
     if (!neighbours_.valid(p_)) rebuild_neighbours();
     run_graph();

@@ -5,9 +5,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <stdexcept>
-#include <system_error>
 #include <utility>
 
 namespace io {
@@ -190,7 +188,14 @@ void write_metadata(hid_t file, const SnapshotData& data) {
     write_scalar_attribute(make_group(file, "Policy").get(), "cosmological integration", 0);
     write_scalar_attribute(make_group(file, "Cosmology").get(), "Cosmological run", 0);
     write_string_group(file, "Parameters", data.parameters);
-    write_string_group(file, "HydroScheme", data.hydro_scheme);
+    {
+        Handle scheme = make_group(file, "HydroScheme");
+        for (const auto& [key, value] : data.hydro_scheme)
+            write_string_attribute(scheme.get(), key, value);
+        // SWIFT's name for H / h: a reader multiplies SmoothingLengths by it.
+        if (data.kernel_gamma > 0 && !data.hydro_scheme.contains("Kernel gamma"))
+            write_scalar_attribute(scheme.get(), "Kernel gamma", data.kernel_gamma);
+    }
     make_group(file, "SubgridScheme");
     const bool periodic = std::ranges::any_of(data.periodic, [](bool p) { return p; });
     write_scalar_attribute(make_group(file, "RuntimePars").get(), "PeriodicBoundariesOn",
@@ -223,10 +228,10 @@ bool has_dataset(const SnapshotData& data, const std::string& name) {
 }
 
 // yt 4.1 reads the singular names older SWIFT versions wrote; hard links give
-// both names to one copy of the data.
+// both names to one copy of the data. SmoothingLength is not one of them: it
+// holds a different number (see support_radii).
 void link_singular_names(hid_t group, const SnapshotData& data) {
-    const std::pair<const char*, const char*> aliases[] = {{"SmoothingLength", "SmoothingLengths"},
-                                                           {"Density", "Densities"},
+    const std::pair<const char*, const char*> aliases[] = {{"Density", "Densities"},
                                                            {"InternalEnergy", "InternalEnergies"}};
     for (const auto& [singular, plural] : aliases) {
         if (!has_dataset(data, plural) || has_dataset(data, singular)) continue;
@@ -235,21 +240,57 @@ void link_singular_names(hid_t group, const SnapshotData& data) {
     }
 }
 
+const Dataset* find_dataset(const SnapshotData& data, const std::string& name) {
+    const auto it =
+        std::ranges::find_if(data.datasets, [&](const Dataset& d) { return d.name == name; });
+    return it == data.datasets.end() ? nullptr : &*it;
+}
+
+// yt 4.1 reads PartType0/SmoothingLength as its kernel's support radius H,
+// SWIFT's SmoothingLengths hold h = H / gamma_K: the singular name gets H.
+void write_support_radii(hid_t group, const SnapshotData& data, hsize_t rows) {
+    const Dataset* h = find_dataset(data, "SmoothingLengths");
+    if (h == nullptr || has_dataset(data, "SmoothingLength")) return;
+    Dataset support{"SmoothingLength", 1, h->values, {}};
+    for (double& x : support.values)
+        x *= data.kernel_gamma;
+    write_dataset(group, support, rows);
+}
+
 void write_particles(hid_t file, const SnapshotData& data, hsize_t rows) {
     Handle group = make_group(file, "PartType0");
     for (const Dataset& dataset : data.datasets)
         write_dataset(group.get(), dataset, rows);
     link_singular_names(group.get(), data);
+    write_support_radii(group.get(), data, rows);
 }
 
-void write_file(const std::string& file_name, const SnapshotData& data) {
-    Handle file(H5Fcreate(file_name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                "cannot create file");
+// The bytes of the whole file, built by HDF5's core driver without a backing
+// store: HDF5 never writes to disk, so its close cannot fail half-way.
+std::vector<unsigned char> file_image(const SnapshotData& data) {
+    std::size_t bytes = 0;
+    for (const Dataset& d : data.datasets)
+        bytes += 8 * (d.is_integer() ? d.ids.size() : d.values.size());
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a file access list");
+    // One allocation for the data, the metadata and the SmoothingLength copy.
+    const std::size_t increment = bytes + bytes / 8 + (std::size_t{1} << 20);
+    check(H5Pset_fapl_core(fapl.get(), increment, false), "cannot select the core driver");
+    // Closing the file closes whatever is still open in it.
+    check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "cannot set the close degree");
+    Handle file(H5Fcreate("snapshot-in-memory.hdf5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
+                H5Fclose, "cannot create file");
     const std::size_t n = data.particle_count();
     write_header(file.get(), data, static_cast<std::int64_t>(n));
     write_metadata(file.get(), data);
     write_particles(file.get(), data, n);
-    file.close("cannot close (flush) file");
+    check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "cannot flush the file image");
+    const ssize_t size = H5Fget_file_image(file.get(), nullptr, 0);
+    if (size < 0) hdf5_fail("cannot size the file image");
+    std::vector<unsigned char> image(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(file.get(), image.data(), image.size()) != size)
+        hdf5_fail("cannot copy the file image");
+    file.close("cannot close the in-memory file");
+    return image;
 }
 
 // Catches caller mistakes before any file is created.
@@ -271,11 +312,10 @@ void validate(const SnapshotData& data) {
                                      std::to_string(want) + " (" + std::to_string(n) +
                                      " particles x " + std::to_string(d.columns) + ")");
     }
-}
-
-void remove_quietly(const std::string& path) {
-    std::error_code ignored;
-    std::filesystem::remove(path, ignored);
+    if (has_dataset(data, "SmoothingLengths") && !has_dataset(data, "SmoothingLength") &&
+        !(data.kernel_gamma > 0))
+        throw std::runtime_error("SmoothingLengths needs kernel_gamma > 0 (the kernel's H / h) to "
+                                 "write yt's SmoothingLength");
 }
 
 // ---- reading ---------------------------------------------------------------
@@ -344,20 +384,18 @@ double read_first_header_value(const std::string& path, const std::string& attri
 } // namespace
 
 void write_snapshot(const std::string& path, const SnapshotData& data) {
-    const std::string tmp = temporary_path_for(path);
     try {
-        validate(data);
-        QuietErrors quiet;
-        write_file(tmp, data);
+        std::vector<unsigned char> image;
+        {
+            validate(data);
+            QuietErrors quiet;
+            image = file_image(data);
+        }
+        write_bytes_atomic(path, image.data(), image.size());
+    } catch (const WriteError& e) { // names the path already
+        throw WriteError(std::string("io::write_snapshot: ") + e.what());
     } catch (const std::exception& e) {
-        remove_quietly(tmp);
-        throw std::runtime_error("io::write_snapshot: " + path + ": " + e.what());
-    }
-    try {
-        commit_file(tmp, path);
-    } catch (...) {
-        remove_quietly(tmp);
-        throw;
+        throw WriteError("io::write_snapshot: " + path + ": " + e.what());
     }
 }
 

@@ -4,11 +4,27 @@
 //   snap.dimension = 3; snap.box_size = {1, 1, 1}; snap.time = 0.1;
 //   snap.add("Coordinates", 3, xyz);          // N x 3, row-major
 //   snap.add("Densities", 1, rho);
+//   snap.add("SmoothingLengths", 1, h_swift);  // SWIFT's h = H / gamma_K
+//   snap.kernel_gamma = 1.825742;             // physics::kernel_gamma(kernel, 3)
 //   io::write_snapshot("out/snapshot_0001.hdf5", snap);   // atomic
+//
+// Smoothing lengths (README, "Snapshot conventions"): PartType0/SmoothingLengths
+// is SWIFT's h = H / gamma_K (Dehnen & Aly 2012; H the kernel's support
+// radius), which swiftsimio reads; PartType0/SmoothingLength, the name yt 4.1
+// reads, is written as the support radius H = gamma_K * SmoothingLengths,
+// because yt's kernels have support hsml.
+//
+// The file is built in memory (HDF5's core driver) and written with POSIX
+// calls, so a full disk or a file-size limit is a clean WriteError naming the
+// path and strerror(errno): HDF5 itself never sees a failed write (a failed
+// H5Fclose leaves HDF5 1.10 unable to shut down). The price is one in-memory
+// copy of the file while it is written.
 //
 // The writer knows nothing about the engine: the run driver copies the
 // particle store into a SnapshotData.
 #pragma once
+
+#include "io/atomic_file.hpp"
 
 #include <array>
 #include <cstdint>
@@ -36,6 +52,9 @@ struct SnapshotData {
     std::map<std::string, std::string> parameters;   // resolved configuration
     std::map<std::string, std::string> hydro_scheme; // kernel, hfact, switches
     std::vector<Dataset> datasets;                   // PartType0 fields
+    // gamma_K = H / h of the kernel in this dimension; needed (> 0) when
+    // SmoothingLengths is written, to derive yt's SmoothingLength = H.
+    double kernel_gamma = 0;
 
     std::size_t particle_count() const;
     void add(std::string name, int columns, std::vector<double> values);
@@ -43,7 +62,9 @@ struct SnapshotData {
 };
 
 // Writes atomically: a temporary file in the same folder, then rename.
-// Throws std::runtime_error naming the file on any HDF5 failure.
+// Throws io::WriteError (a std::runtime_error) naming the file and the reason
+// on any failure (bad data, HDF5, disk full, permissions); no temporary file
+// is left behind.
 void write_snapshot(const std::string& path, const SnapshotData& data);
 
 // Reading back, for restarts and tests.

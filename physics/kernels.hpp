@@ -11,6 +11,7 @@
 // inner loops vectorise.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -87,6 +88,11 @@ struct CubicSpline : KernelBase<CubicSpline> {
         constexpr double pi = std::numbers::pi;
         return Dim == 1 ? 2.0 / 3.0 : Dim == 2 ? 10.0 / (7.0 * pi) : 1.0 / pi;
     }
+    // H / (2 sigma), see kernel_gamma below.
+    template <int Dim>
+    static constexpr double gamma() {
+        return Dim == 1 ? 1.732050807569 : Dim == 2 ? 1.778001778003 : 1.825741858351;
+    }
 };
 
 // Quartic M5 B-spline.
@@ -109,6 +115,10 @@ struct QuarticSpline : KernelBase<QuarticSpline> {
     static constexpr double norm() {
         constexpr double pi = std::numbers::pi;
         return Dim == 1 ? 1.0 / 24.0 : Dim == 2 ? 96.0 / (1199.0 * pi) : 1.0 / (20.0 * pi);
+    }
+    template <int Dim>
+    static constexpr double gamma() {
+        return Dim == 1 ? 1.936491673104 : Dim == 2 ? 1.977172731308 : 2.018932132718;
     }
 };
 
@@ -133,6 +143,10 @@ struct QuinticSpline : KernelBase<QuinticSpline> {
     static constexpr double norm() {
         constexpr double pi = std::numbers::pi;
         return Dim == 1 ? 1.0 / 120.0 : Dim == 2 ? 7.0 / (478.0 * pi) : 1.0 / (120.0 * pi);
+    }
+    template <int Dim>
+    static constexpr double gamma() {
+        return Dim == 1 ? 2.121320343560 : Dim == 2 ? 2.158129829143 : 2.195775164134;
     }
 };
 
@@ -199,6 +213,16 @@ struct Wendland : KernelBase<Wendland<Order>> {
                                  : 1365.0 / (64.0 * pi)) /
                    8.0;
     }
+    // 1D from the 1D Wendland functions (which Dehnen & Aly 2012 do not list).
+    template <int Dim>
+    static constexpr double gamma() {
+        constexpr std::array<std::array<double, 3>, 3> table{{
+            {1.620185174602, 1.897366596101, 1.936491673104}, // C2
+            {1.936491673104, 2.171240593367, 2.207940216582}, // C4
+            {2.207940216582, 2.415229457698, 2.449489742783}, // C6
+        }};
+        return table[Order / 2 - 1][Dim - 1];
+    }
 
     // 1D has its own Wendland functions; 2D and 3D share theirs.
     template <int Dim>
@@ -247,6 +271,24 @@ inline double kernel_default_hfact(const AnyKernel& k) {
 }
 inline std::string kernel_name(const AnyKernel& k) {
     return std::visit([](auto kern) { return std::string(decltype(kern)::name); }, k);
+}
+
+// gamma_K = H / (2 sigma): the support radius H = kernel_radius * h over
+// twice the kernel's standard deviation, sigma^2 = (1/D) int r^2 W dV. SWIFT
+// (after Dehnen & Aly 2012, Table 1) stores h_swift = 2 sigma = H / gamma_K;
+// yt reads the support radius H. Throws std::invalid_argument for dim not 1-3.
+inline double kernel_gamma(const AnyKernel& k, int dim) {
+    if (dim < 1 || dim > 3)
+        throw std::invalid_argument("kernel_gamma: dimension must be 1, 2 or 3, not " +
+                                    std::to_string(dim));
+    return std::visit(
+        [dim](auto kern) {
+            using K = decltype(kern);
+            return dim == 1   ? K::template gamma<1>()
+                   : dim == 2 ? K::template gamma<2>()
+                              : K::template gamma<3>();
+        },
+        k);
 }
 
 } // namespace physics

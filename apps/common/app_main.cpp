@@ -59,6 +59,7 @@ int app_main(CLI::App& app, int argc, char** argv, const CommonOptions& opt,
                 std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       static_cast<std::size_t>(opt.threads));
         std::filesystem::create_directories(opt.out);
+        prepare_outputs(opt);
         io::write_text_atomic(opt.out + "/config.toml", app.config_to_str(true, true));
         return body(resolved_parameters(app));
     } catch (const Described& d) {

@@ -7,13 +7,19 @@
 
 #include <tbb/task_arena.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
 
 namespace apps {
 
@@ -199,6 +205,34 @@ void write_trace(const std::string& path, const engine::StageTimers& timers) {
         path, nlohmann::json{{"traceEvents", events}, {"displayTimeUnit", "ms"}}.dump());
 }
 
+// --- output paths -----------------------------------------------------------
+
+namespace {
+// A file the run writes at its end: its folder must exist and be writable now,
+// not after hours of stepping.
+void check_output_file(const std::string& flag, const std::string& path) {
+    namespace fs = std::filesystem;
+    if (path.empty()) return;
+    const fs::path file(path);
+    const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (fs::is_directory(file, ec))
+        throw std::invalid_argument(flag + ": '" + path + "' is a folder, not a file");
+    if (!fs::is_directory(folder, ec))
+        throw std::invalid_argument(flag + ": cannot write '" + path + "': the folder '" +
+                                    folder.string() + "' does not exist");
+    if (::access(folder.c_str(), W_OK | X_OK) != 0)
+        throw std::invalid_argument(flag + ": cannot write '" + path + "': folder '" +
+                                    folder.string() + "': " + std::strerror(errno));
+}
+} // namespace
+
+void prepare_outputs(const CommonOptions& opt) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    check_output_file("--trace", opt.trace);
+    check_output_file("--graph-json", opt.graph_json);
+}
+
 // --- snapshots ------------------------------------------------------------
 
 template <int Dim>
@@ -228,6 +262,12 @@ void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
             coords[3 * i + d] = x[i] - box.lo[d];
     }
     snap.add("Coordinates", 3, std::move(coords));
+    // The engine's h (support radius H = kernel_radius * h) is written in
+    // SWIFT's convention, h_swift = H / gamma_K; the io layer adds yt's
+    // SmoothingLength = H (README, "Snapshot conventions").
+    const auto& kernel = sim.scene().numerics.kernel;
+    snap.kernel_gamma = physics::kernel_gamma(kernel, Dim);
+    const double h_to_swift = physics::kernel_radius(kernel) / snap.kernel_gamma;
     for (const auto& effect : sim.effects()) {
         for (const auto& [key, value] : effect.scheme)
             snap.hydro_scheme[key] = value;
@@ -236,11 +276,12 @@ void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
             const int columns = comps == 1 ? 1 : 3; // vectors are N x 3 in every dimension
             std::vector<double> values(static_cast<std::size_t>(columns) * n, 0.0);
             const double* scale = out.times == Field::count ? nullptr : p.col(out.times);
+            const double factor = out.field == Field::smoothing_length ? h_to_swift : 1.0;
             for (int c = 0; c < comps; ++c) {
                 const double* x = p.col(out.field, c);
                 for (std::size_t i = 0; i < n; ++i)
                     values[static_cast<std::size_t>(columns) * i + c] =
-                        scale ? scale[i] * x[i] : x[i];
+                        factor * (scale ? scale[i] * x[i] : x[i]);
             }
             snap.add(out.dataset, columns, std::move(values));
         }
@@ -359,6 +400,16 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         result.message = e.what();
         std::cerr << "error: run went unstable: " << e.what()
                   << "\n(the last good snapshot is kept: " << snap_index << " written)\n";
+    } catch (const io::WriteError& e) { // disk full, permissions: summary.json is still tried
+        result.exit_code = exit_io_error;
+        result.message = e.what();
+        std::cerr << "error: " << e.what() << "\n(" << snap_index << " snapshots written)\n";
+    }
+    try { // a failed energy.csv must not stop summary.json from being tried
+        write_energy_csv();
+    } catch (const io::WriteError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        if (result.exit_code == exit_ok) result = {exit_io_error, 0, 0, e.what()};
     }
     result.wall_seconds = std::chrono::duration<double>(clock::now() - t_start).count();
     result.steps = sim.steps();
@@ -374,12 +425,13 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         static_cast<double>(sim.stats().density_evaluations) /
         (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
     summary["outputs"] = outputs;
-    summary["status"] = result.exit_code == exit_ok ? "ok" : "unstable";
+    summary["status"] = result.exit_code == exit_ok         ? "ok"
+                        : result.exit_code == exit_io_error ? "io_error"
+                                                            : "unstable";
     if (!result.message.empty()) summary["error"] = result.message;
     nlohmann::json diag = nlohmann::json::object();
     if (result.exit_code == exit_ok && final_diagnostics) final_diagnostics(sim, diag);
     summary["diagnostics"] = diag;
-    write_energy_csv();
     io::write_text_atomic(opt_.out + "/summary.json", summary.dump(2));
     if (!opt_.trace.empty()) write_trace(opt_.trace, sim.timers());
     if (!opt_.graph_json.empty()) io::write_text_atomic(opt_.graph_json, sim.graph().to_json());

@@ -45,6 +45,13 @@ nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int
 // Chrome trace-event JSON (Perfetto, chrome://tracing): one event per node run.
 void write_trace(const std::string& path, const engine::StageTimers& timers);
 
+// Called by app_main once the flags are parsed and --out exists, before any
+// stepping: refuses (std::invalid_argument, exit 2) a --trace or --graph-json
+// file whose folder is missing or not writable, naming the path; and ignores
+// SIGXFSZ, so that a file-size limit (ulimit -f) makes a write fail with EFBIG,
+// a message and exit 4, instead of killing the run with a core dump.
+void prepare_outputs(const CommonOptions& opt);
+
 // Copies the particle store into a SWIFT-layout snapshot and writes it atomically.
 template <int Dim>
 void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,

@@ -1,7 +1,9 @@
 // Writes a small 3D SWIFT-layout snapshot for the yt check:
 //   make_test_snapshot OUT.hdf5 N
-// N particles on a cubic lattice in the periodic unit box, uniform density 1.
+// N particles on a cubic lattice in the periodic unit box, uniform density 1
+// (N a cube: 512, 4096, ...; otherwise the last layer is partly filled).
 #include "io/snapshot.hpp"
+#include "physics/kernels.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -16,7 +18,12 @@ namespace {
 io::SnapshotData lattice_snapshot(std::size_t n) {
     const auto side = static_cast<std::size_t>(std::ceil(std::cbrt(static_cast<double>(n))));
     const double dx = 1.0 / static_cast<double>(side);
-    std::vector<double> xyz, vel, mass(n, 1.0 / static_cast<double>(n)), h(n, 1.2 * dx);
+    // The engine's cubic-spline h = 1.2 dx (support radius H = 2h), written in
+    // SWIFT's convention h_swift = H / gamma_K; yt's SmoothingLength gets H.
+    const physics::AnyKernel kernel = physics::CubicSpline{};
+    const double gamma = physics::kernel_gamma(kernel, 3);
+    const double support = physics::kernel_radius(kernel) * 1.2 * dx;
+    std::vector<double> xyz, vel, mass(n, 1.0 / static_cast<double>(n)), h(n, support / gamma);
     std::vector<double> rho(n, 1.0), u(n, 1.5), alpha(n, 0.1);
     std::vector<double> pressure(n, (5.0 / 3.0 - 1.0) * 1.0 * 1.5);
     std::vector<std::int64_t> ids;
@@ -42,6 +49,7 @@ io::SnapshotData lattice_snapshot(std::size_t n) {
     snap.add("Velocities", 3, std::move(vel));
     snap.add("Masses", 1, std::move(mass));
     snap.add("SmoothingLengths", 1, std::move(h));
+    snap.kernel_gamma = gamma;
     snap.add("Densities", 1, std::move(rho));
     snap.add("InternalEnergies", 1, std::move(u));
     snap.add("Pressures", 1, std::move(pressure));

@@ -4,11 +4,18 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -49,6 +56,20 @@ io::SnapshotData small_snapshot() {
     snap.add("Densities", 1, {1.0, 2.0, 3.0, 4.0});
     snap.add("InternalEnergies", 1, {2.5, 2.5, 2.5, 2.5});
     snap.add_ids("ParticleIDs", {10, 20, 30, 40});
+    snap.kernel_gamma = 2.0;
+    return snap;
+}
+
+// Enough particles that the snapshot is several hundred kilobytes.
+io::SnapshotData large_snapshot() {
+    auto snap = small_snapshot();
+    const std::size_t n = 20000;
+    for (io::Dataset& d : snap.datasets) {
+        if (d.is_integer())
+            d.ids.assign(n, 7);
+        else
+            d.values.assign(n * static_cast<std::size_t>(d.columns), 0.5);
+    }
     return snap;
 }
 
@@ -135,11 +156,37 @@ TEST_F(SnapshotTest, SingularNamesAreHardLinks) {
     const std::string path = file("snap.hdf5");
     io::write_snapshot(path, small_snapshot());
     for (const auto& [singular, plural] :
-         {std::pair{"SmoothingLength", "SmoothingLengths"}, std::pair{"Density", "Densities"},
-          std::pair{"InternalEnergy", "InternalEnergies"}}) {
+         {std::pair{"Density", "Densities"}, std::pair{"InternalEnergy", "InternalEnergies"}}) {
         EXPECT_TRUE(is_hard_link(path, (std::string("PartType0/") + singular).c_str()));
         EXPECT_EQ(io::read_dataset(path, singular), io::read_dataset(path, plural)) << singular;
     }
+}
+
+// SmoothingLengths is SWIFT's h = H / gamma_K; SmoothingLength, which yt reads,
+// is the support radius H, and HydroScheme carries gamma_K.
+TEST_F(SnapshotTest, SmoothingLengthIsSupportRadius) {
+    const std::string path = file("snap.hdf5");
+    io::write_snapshot(path, small_snapshot()); // kernel_gamma = 2
+    EXPECT_EQ(io::read_dataset(path, "SmoothingLengths"),
+              (std::vector<double>{0.11, 0.12, 0.13, 0.14}));
+    EXPECT_EQ(io::read_dataset(path, "SmoothingLength"),
+              (std::vector<double>{0.22, 0.24, 0.26, 0.28}));
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t a = H5Aopen_by_name(f, "HydroScheme", "Kernel gamma", H5P_DEFAULT, H5P_DEFAULT);
+    double gamma = 0;
+    EXPECT_GE(H5Aread(a, H5T_NATIVE_DOUBLE, &gamma), 0);
+    H5Aclose(a);
+    H5Fclose(f);
+    EXPECT_EQ(gamma, 2.0);
+}
+
+TEST_F(SnapshotTest, SmoothingLengthsWithoutKernelGammaThrow) {
+    auto snap = small_snapshot();
+    snap.kernel_gamma = 0;
+    const std::string path = file("snap.hdf5");
+    const std::string message = error_of([&] { io::write_snapshot(path, snap); });
+    EXPECT_NE(message.find("kernel_gamma"), std::string::npos) << message;
+    EXPECT_EQ(entries(), 0u);
 }
 
 TEST_F(SnapshotTest, NoLinkWithoutPluralDataset) {
@@ -213,6 +260,70 @@ TEST_F(SnapshotTest, WriteTextAtomicThrowsNamingPath) {
     const std::string path = file("missing/summary.json");
     const std::string message = error_of([&] { io::write_text_atomic(path, "x"); });
     EXPECT_NE(message.find("missing/summary.json"), std::string::npos) << message;
+}
+
+// A forked child with a 64 KiB file-size limit (RLIMIT_FSIZE, SIGXFSZ ignored)
+// writes a large snapshot and a large text file: each write fails with EFBIG,
+// which must come back as an io::WriteError naming the path and the reason,
+// with no temporary left; and HDF5 must still work afterwards, and shut down
+// at exit without crashing. The child reports by its exit status.
+TEST_F(SnapshotTest, FileSizeLimitThrowsCleanly) {
+    const std::string snap_path = file("snap.hdf5");
+    const std::string text_path = file("big.txt");
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        std::signal(SIGXFSZ, SIG_IGN);
+        rlimit limit{};
+        ::getrlimit(RLIMIT_FSIZE, &limit);
+        const rlim_t hard = limit.rlim_cur;
+        limit.rlim_cur = 64 * 1024;
+        if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(10);
+        const std::string reason = std::strerror(EFBIG);
+        auto fails_cleanly = [&](const std::string& message, const std::string& path) {
+            return message.find(path) != std::string::npos &&
+                   message.find(reason) != std::string::npos;
+        };
+        std::string message = error_of([&] { io::write_snapshot(snap_path, large_snapshot()); });
+        if (!fails_cleanly(message, snap_path)) {
+            std::fprintf(stderr, "snapshot: '%s'\n", message.c_str());
+            ::_exit(11);
+        }
+        message = error_of([&] { io::write_text_atomic(text_path, std::string(200000, 'x')); });
+        if (!fails_cleanly(message, text_path)) {
+            std::fprintf(stderr, "text: '%s'\n", message.c_str());
+            ::_exit(12);
+        }
+        if (fs::exists(snap_path) || fs::exists(text_path) ||
+            fs::exists(io::temporary_path_for(snap_path)) ||
+            fs::exists(io::temporary_path_for(text_path)))
+            ::_exit(13);
+        limit.rlim_cur = hard;
+        if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(14);
+        io::write_snapshot(snap_path, large_snapshot()); // HDF5 is still usable
+        if (io::read_ids(snap_path, "ParticleIDs").size() != 20000) ::_exit(15);
+        std::exit(0); // runs HDF5's exit clean-up, where a half-closed file crashes
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status)) << "child killed by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+    EXPECT_EQ(entries(), 1u); // the snapshot written after the limit was lifted
+}
+
+// Permissions do not stop root, so this checks nothing there.
+TEST_F(SnapshotTest, ReadOnlyFolderThrowsNamingPath) {
+    if (::geteuid() == 0) GTEST_SKIP() << "root ignores folder permissions";
+    const fs::path folder = dir_ / "read-only";
+    fs::create_directories(folder);
+    fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec);
+    const std::string path = (folder / "snap.hdf5").string();
+    std::string message = error_of([&] { io::write_snapshot(path, small_snapshot()); });
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find(std::strerror(EACCES)), std::string::npos) << message;
+    message = error_of([&] { io::write_text_atomic((folder / "a.txt").string(), "x"); });
+    EXPECT_NE(message.find(std::strerror(EACCES)), std::string::npos) << message;
+    fs::permissions(folder, fs::perms::owner_all);
 }
 
 TEST(AtomicFile, TemporaryPathIsInSameFolder) {

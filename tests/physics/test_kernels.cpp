@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace {
 
@@ -48,6 +49,48 @@ TYPED_TEST(KernelTest, NormalisedInOneTwoThreeDimensions) {
     EXPECT_NEAR((normalisation<TypeParam, 1>()), 1.0, 1e-10);
     EXPECT_NEAR((normalisation<TypeParam, 2>()), 1.0, 1e-10);
     EXPECT_NEAR((normalisation<TypeParam, 3>()), 1.0, 1e-10);
+}
+
+// gamma_K = H / (2 sigma) with sigma^2 = (1/D) int r^2 W dV, H = radius * h (h = 1):
+// the second moment is computed here from the kernel itself (exact Gauss-Legendre on
+// the polynomial pieces), so a wrong entry in the kernel_gamma table fails.
+template <class K, int Dim>
+double gamma_from_moment() {
+    constexpr double pi = std::numbers::pi;
+    const double second_moment = integrate_pieces(K::radius, [](double q) {
+        const double shell = Dim == 1 ? 2.0 : Dim == 2 ? 2.0 * pi * q : 4.0 * pi * q * q;
+        return shell * q * q * K::template W<Dim>(q, 1.0);
+    });
+    return K::radius / (2.0 * std::sqrt(second_moment / Dim));
+}
+
+TYPED_TEST(KernelTest, GammaIsSupportOverTwoSigma) {
+    const physics::AnyKernel k = TypeParam{};
+    EXPECT_NEAR(physics::kernel_gamma(k, 1), (gamma_from_moment<TypeParam, 1>()), 1e-11);
+    EXPECT_NEAR(physics::kernel_gamma(k, 2), (gamma_from_moment<TypeParam, 2>()), 1e-11);
+    EXPECT_NEAR(physics::kernel_gamma(k, 3), (gamma_from_moment<TypeParam, 3>()), 1e-11);
+    EXPECT_THROW(physics::kernel_gamma(k, 4), std::invalid_argument);
+}
+
+// The H/h column of Dehnen & Aly (2012), MNRAS 425, 1068, Table 1 (six digits).
+TEST(Kernels, GammaMatchesDehnenAly2012) {
+    using physics::kernel_gamma;
+    const auto k = [](const char* name) { return physics::kernel_from_name(name); };
+    EXPECT_NEAR(kernel_gamma(k("cubic"), 1), 1.732051, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("cubic"), 2), 1.778002, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("cubic"), 3), 1.825742, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("quartic"), 1), 1.936492, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("quartic"), 2), 1.977173, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("quartic"), 3), 2.018932, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("quintic"), 1), 2.121321, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("quintic"), 2), 2.158131, 2e-6);
+    EXPECT_NEAR(kernel_gamma(k("quintic"), 3), 2.195775, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("wendland-c2"), 2), 1.897367, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("wendland-c2"), 3), 1.936492, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("wendland-c4"), 2), 2.171239, 3e-6);
+    EXPECT_NEAR(kernel_gamma(k("wendland-c4"), 3), 2.207940, 1e-6);
+    EXPECT_NEAR(kernel_gamma(k("wendland-c6"), 2), 2.415230, 2e-6);
+    EXPECT_NEAR(kernel_gamma(k("wendland-c6"), 3), 2.449490, 1e-6);
 }
 
 // Integral of W(r, h) over all space at h = 0.37, done in r (not q): Gauss-Legendre on
