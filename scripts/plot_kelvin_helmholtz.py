@@ -42,7 +42,9 @@ def density_image(path, pixels):
         xy = f["PartType0/Coordinates"][:, :2]
         rho = f["PartType0/Densities"][:]
         m = f["PartType0/Masses"][:]
-        h = f["PartType0/SmoothingLengths"][:]
+        # SmoothingLength is the kernel's support radius H (README, "Snapshot
+        # conventions"); this cubic spline has support 2h.
+        h = 0.5 * f["PartType0/SmoothingLength"][:]
         t = float(f["Header"].attrs["Time"][0])
         L = np.asarray(f["Header"].attrs["BoxSize"][:2], dtype=float)
     xy = np.mod(xy, L)

@@ -18,3 +18,15 @@ add_test(NAME yt_opens_snapshot
                  ${CMAKE_CURRENT_SOURCE_DIR}/test_yt_open.py
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(yt_opens_snapshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# A yt projection of a 16^3 uniform periodic lattice is flat to 1 % (yt reads
+# SmoothingLength as the support radius), a SWIFT-style reader recovers the
+# density from SmoothingLengths x Kernel gamma, and the old convention fails.
+set(_yt_lattice ${CMAKE_CURRENT_BINARY_DIR}/yt_lattice_snapshot.hdf5)
+add_test(NAME yt_projection_flat
+         COMMAND sh -c [["$0" "$1" 4096 && /usr/bin/python3 "$2" "$1" "$3"]]
+                 $<TARGET_FILE:make_test_snapshot> ${_yt_lattice}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/test_yt_projection.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/yt_projection
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(yt_projection_flat PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
