@@ -216,8 +216,10 @@ void check_output_file(const std::string& flag, const std::string& path) {
     const fs::path file(path);
     const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
     std::error_code ec;
-    if (fs::is_directory(file, ec))
-        throw std::invalid_argument(flag + ": '" + path + "' is a folder, not a file");
+    // The write replaces the file by a rename: a device (/dev/null) or a pipe
+    // would be replaced too, so only a regular file or a new name is accepted.
+    if (fs::exists(file, ec) && !fs::is_regular_file(file, ec))
+        throw std::invalid_argument(flag + ": '" + path + "' exists and is not a regular file");
     if (!fs::is_directory(folder, ec))
         throw std::invalid_argument(flag + ": cannot write '" + path + "': the folder '" +
                                     folder.string() + "' does not exist");

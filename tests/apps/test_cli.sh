@@ -49,11 +49,57 @@ assert not stages & {"gradients", "switches"}, stages
 t = json.load(open(f"{d}/trace.json"))
 ev = t["traceEvents"]
 assert ev and all(e["ph"] == "X" and "tid" in e and e["dur"] >= 0 for e in ev)
-assert {e["name"] for e in ev} >= {"density", "forces"}
+assert {e["name"] for e in ev} >= {"density", "forces", "neighbours", "drift"}, {e["name"] for e in ev}
+# The phases outside the graph: one event each, on the calling thread, with the step.
+drifts = [e for e in ev if e["name"] == "drift"]
+assert len(drifts) == s["steps"], (len(drifts), s["steps"])
+assert sorted(e["args"]["step"] for e in drifts) == list(range(s["steps"])), drifts
+assert sum(e["name"] == "neighbours" for e in ev) == s["neighbour_rebuilds"]
 rows = open(f"{d}/energy.csv").read().splitlines()
 assert rows[0].startswith("time,step,kinetic,thermal,total"), rows[0]
 assert len(rows) > 3
 PY
+
+# A --trace file that cannot be written is refused at start, before any step.
+expect_refused() { # expect_refused "words the message must contain" trace-path
+  local out; out=$("$app" --n 160 --t-end 0.05 --out "$work/refused" --no-plot --quiet --trace "$2" 2>&1)
+  local rc=$?
+  [ $rc -eq 2 ] || [ $rc -eq 4 ] || fail "--trace $2 exited $rc, not 2 or 4: $out"
+  echo "$out" | grep -qF -- "$1" || fail "--trace $2 did not mention '$1': $out"
+  [ -e "$work/refused/snapshot_0000.hdf5" ] && fail "--trace $2 was refused only after stepping"
+  rm -rf "$work/refused"
+}
+expect_refused "$work/no/such/folder/trace.json" "$work/no/such/folder/trace.json"
+expect_refused "/dev/full" /dev/full # never replaced by a rename
+[ -c /dev/full ] || fail "/dev/full is no longer a character device"
+if [ "$(id -u)" -ne 0 ]; then # root ignores folder permissions
+  mkdir -p "$work/read-only" && chmod 555 "$work/read-only"
+  expect_refused "$work/read-only/trace.json" "$work/read-only/trace.json"
+  # An --out folder that cannot be created: exit 4, naming it.
+  out=$("$app" --n 160 --t-end 0.05 --out "$work/read-only/run" --no-plot --quiet 2>&1); rc=$?
+  [ $rc -eq 4 ] || fail "--out in a read-only folder exited $rc, not 4: $out"
+  echo "$out" | grep -qF -- "$work/read-only/run" || fail "read-only --out not named: $out"
+  chmod 755 "$work/read-only"
+else
+  echo "test_cli: running as root: the read-only folder checks are skipped"
+fi
+
+# A file-size limit (ulimit -f, like a full disk: every write past it fails
+# with EFBIG) during the first snapshot: a clean exit 4 naming the snapshot,
+# no core dump (139), no temporary left, and summary.json still written.
+# SIGXFSZ is ignored by the app itself; the trap makes sure of it here.
+out=$( (trap '' XFSZ; ulimit -c 0; ulimit -f 16; exec "$app" --n 160 --t-end 0.05 --dt-out 0.025 \
+        --out "$work/full" --no-plot --quiet) 2>&1); rc=$?
+[ $rc -eq 4 ] || fail "a snapshot past the file-size limit exited $rc, not 4: $out"
+echo "$out" | grep -qF -- "$work/full/snapshot_0000.hdf5" || fail "the failed snapshot is not named: $out"
+echo "$out" | grep -qi "file too large" || fail "the failed write does not say why: $out"
+ls "$work/full" | grep -q '\.tmp\.' && fail "a failed write left a temporary file: $(ls "$work/full")"
+[ -e "$work/full/snapshot_0000.hdf5" ] && fail "a half-written snapshot was left"
+/usr/bin/python3 -c "
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s['status'] == 'io_error' and 'snapshot_0000.hdf5' in s['error'], s
+" "$work/full/summary.json" || fail "summary.json after the failed write is missing or wrong"
 
 # The resolved configuration reproduces the run when read back.
 "$app" --config "$work/run/config.toml" --out "$work/rerun" --trace "" --quiet --no-plot > /dev/null 2>&1 \
