@@ -267,7 +267,8 @@ void write_particles(hid_t file, const SnapshotData& data, hsize_t rows) {
 
 // The bytes of the whole file, built by HDF5's core driver without a backing
 // store: HDF5 never writes to disk, so its close cannot fail half-way.
-std::vector<unsigned char> file_image(const SnapshotData& data) {
+// `name` only labels the file in HDF5's messages.
+std::vector<unsigned char> file_image(const std::string& name, const SnapshotData& data) {
     std::size_t bytes = 0;
     for (const Dataset& d : data.datasets)
         bytes += 8 * (d.is_integer() ? d.ids.size() : d.values.size());
@@ -277,8 +278,8 @@ std::vector<unsigned char> file_image(const SnapshotData& data) {
     check(H5Pset_fapl_core(fapl.get(), increment, false), "cannot select the core driver");
     // Closing the file closes whatever is still open in it.
     check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "cannot set the close degree");
-    Handle file(H5Fcreate("snapshot-in-memory.hdf5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
-                H5Fclose, "cannot create file");
+    Handle file(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+                "cannot create file");
     const std::size_t n = data.particle_count();
     write_header(file.get(), data, static_cast<std::int64_t>(n));
     write_metadata(file.get(), data);
@@ -389,7 +390,7 @@ void write_snapshot(const std::string& path, const SnapshotData& data) {
         {
             validate(data);
             QuietErrors quiet;
-            image = file_image(data);
+            image = file_image(path, data);
         }
         write_bytes_atomic(path, image.data(), image.size());
     } catch (const WriteError& e) { // names the path already
