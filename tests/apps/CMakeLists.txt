@@ -8,6 +8,12 @@ add_test(NAME sph_sod_cli
                  ${PROJECT_SOURCE_DIR}/tests/io/test_yt_open.py ${CMAKE_CURRENT_BINARY_DIR}/cli)
 set_tests_properties(sph_sod_cli PROPERTIES TIMEOUT 300)
 
+# A full disk (a 64 KiB tmpfs in a private namespace): exit 4, a message, no crash.
+add_test(NAME sph_sod_disk_full
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_disk_full.sh $<TARGET_FILE:sph-sod>
+                 ${CMAKE_CURRENT_BINARY_DIR}/disk-full)
+set_tests_properties(sph_sod_disk_full PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 add_test(NAME sph_brio_wu_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_mhd_cli.sh $<TARGET_FILE:sph-brio-wu>
                  ${CMAKE_CURRENT_BINARY_DIR}/mhd-cli)
