@@ -186,6 +186,7 @@ int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
                 std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       static_cast<std::size_t>(opt.threads));
         check_output_folder(opt);
+        prepare_outputs(opt);
         opt.config_text = recorded_config(app);
         return body(resolved_parameters(app));
     } catch (const Described& d) {

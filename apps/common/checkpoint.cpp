@@ -32,6 +32,12 @@ io::SnapshotData snapshot_data(const engine::Simulation<Dim>& sim,
             coords[3 * i + d] = x[i] - box.lo[d];
     }
     snap.add("Coordinates", 3, std::move(coords));
+    // The engine's h (support radius H = kernel_radius * h) is written in
+    // SWIFT's convention, h_swift = H / gamma_K; the io layer adds yt's
+    // SmoothingLength = H (README, "Snapshot conventions").
+    const auto& kernel = sim.scene().numerics.kernel;
+    snap.kernel_gamma = physics::kernel_gamma(kernel, Dim);
+    const double h_to_swift = physics::kernel_radius(kernel) / snap.kernel_gamma;
     for (const auto& effect : sim.effects()) {
         for (const auto& [key, value] : effect.scheme)
             snap.hydro_scheme[key] = value;
@@ -40,11 +46,12 @@ io::SnapshotData snapshot_data(const engine::Simulation<Dim>& sim,
             const int columns = comps == 1 ? 1 : 3; // vectors are N x 3 in every dimension
             std::vector<double> values(static_cast<std::size_t>(columns) * n, 0.0);
             const double* scale = out.times == Field::count ? nullptr : p.col(out.times);
+            const double factor = out.field == Field::smoothing_length ? h_to_swift : 1.0;
             for (int c = 0; c < comps; ++c) {
                 const double* x = p.col(out.field, c);
                 for (std::size_t i = 0; i < n; ++i)
                     values[static_cast<std::size_t>(columns) * i + c] =
-                        scale ? scale[i] * x[i] : x[i];
+                        factor * (scale ? scale[i] * x[i] : x[i]);
             }
             snap.add(out.dataset, columns, std::move(values));
         }

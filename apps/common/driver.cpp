@@ -23,6 +23,9 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
 
 namespace apps {
 
@@ -227,6 +230,42 @@ void write_trace(const std::string& path, const engine::StageTimers& timers) {
         path, nlohmann::json{{"traceEvents", events}, {"displayTimeUnit", "ms"}}.dump());
 }
 
+// --- output paths -----------------------------------------------------------
+
+namespace {
+// A file the run writes at its end: its folder must exist and be writable now,
+// not after hours of stepping.
+void check_output_file(const std::string& flag, const std::string& path, const std::string& out) {
+    namespace fs = std::filesystem;
+    if (path.empty()) return;
+    const fs::path file(path);
+    fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
+    std::error_code ec;
+    // The run creates --out itself (once it has started): a file inside it
+    // needs the nearest folder that exists above it to be writable.
+    if (!fs::exists(folder, ec) && fs::path(out).lexically_normal() == folder.lexically_normal())
+        for (folder = folder.parent_path(); !folder.empty() && !fs::exists(folder, ec);)
+            folder = folder.parent_path();
+    if (folder.empty()) folder = ".";
+    // The write replaces the file by a rename: a device (/dev/null) or a pipe
+    // would be replaced too, so only a regular file or a new name is accepted.
+    if (fs::exists(file, ec) && !fs::is_regular_file(file, ec))
+        throw std::invalid_argument(flag + ": '" + path + "' exists and is not a regular file");
+    if (!fs::is_directory(folder, ec))
+        throw std::invalid_argument(flag + ": cannot write '" + path + "': the folder '" +
+                                    folder.string() + "' does not exist");
+    if (::access(folder.c_str(), W_OK | X_OK) != 0)
+        throw std::invalid_argument(flag + ": cannot write '" + path + "': folder '" +
+                                    folder.string() + "': " + std::strerror(errno));
+}
+} // namespace
+
+void prepare_outputs(const CommonOptions& opt) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    check_output_file("--trace", opt.trace, opt.out);
+    check_output_file("--graph-json", opt.graph_json, opt.out);
+}
+
 // --- snapshots ------------------------------------------------------------
 
 template <int Dim>
@@ -294,7 +333,7 @@ std::string snapshot_name(const std::string& dir, int index) {
 }
 
 [[noreturn]] void io_fail(const std::string& path, const std::string& what) {
-    throw std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
+    throw io::WriteError(path + ": " + what + ": " + std::strerror(errno));
 }
 
 } // namespace
@@ -578,6 +617,11 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         result.message = e.what();
         std::cerr << "error: run went unstable: " << e.what()
                   << "\n(the last good snapshot is kept: " << snap_index << " written)\n";
+    } catch (const io::WriteError& e) { // disk full, permissions: summary.json is still tried
+        result.exit_code = exit_io_error;
+        result.status = "io_error";
+        result.message = e.what();
+        std::cerr << "error: " << e.what() << "\n(" << snap_index << " snapshots written)\n";
     }
     energy_.reset();
     result.wall_seconds = std::chrono::duration<double>(clock::now() - t_start).count();

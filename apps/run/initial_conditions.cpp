@@ -333,7 +333,7 @@ InitialConditions<Dim> read_initial_conditions(const IcsHeader& h, const IcsRequ
         hs = read_checked(h, "SmoothingLengths", 1, "");
         require_positive(h, "SmoothingLengths", hs);
         for (double& hi : hs)
-            hi = engine_h_from_file(hi);
+            hi = engine_h_from_file(hi, request.kernel, Dim);
         ics.smoothing_lengths_from_file = true;
     } else {
         hs = guess_smoothing_lengths<Dim>(x, m, h, hfact);

@@ -25,6 +25,7 @@
 #pragma once
 
 #include "engine/neighbours.hpp"
+#include "physics/kernels.hpp"
 #include "engine/particles.hpp"
 
 #include <array>
@@ -41,6 +42,7 @@ struct IcsRequest {
     bool adiabatic = true;          // InternalEnergies required
     bool mhd = false;               // MagneticFluxDensities required
     std::optional<bool> periodic{}; // overrides RuntimePars/PeriodicBoundariesOn
+    physics::AnyKernel kernel = physics::kernel_from_name("cubic"); // the run's kernel
 };
 
 struct IcsHeader {
@@ -70,12 +72,13 @@ template <int Dim>
 InitialConditions<Dim> read_initial_conditions(const IcsHeader& header, const IcsRequest& request,
                                                double hfact);
 
-// The one place a file's smoothing length becomes the engine's h.
-// For now the file holds the engine's own h (what apps::write_snapshot writes),
-// so this is the identity. If snapshots switch to SWIFT's convention
-// (h_SWIFT = kernel support / gamma_K), this is where the factor goes.
-inline double engine_h_from_file(double h_file) {
-    return h_file;
+// The one place a file's smoothing length becomes the engine's h. Files hold
+// SWIFT's SmoothingLengths, h_SWIFT = 2 sigma = H / gamma_K (what this
+// engine's snapshots write too, README "Snapshot conventions"): the same
+// resolution in the run's kernel is H = gamma_K h_SWIFT, and the engine's h
+// is H / kernel_radius.
+inline double engine_h_from_file(double h_file, const physics::AnyKernel& kernel, int dim) {
+    return h_file * physics::kernel_gamma(kernel, dim) / physics::kernel_radius(kernel);
 }
 
 // The first two particles (lower index first) at exactly the same position,

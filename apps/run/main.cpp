@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
         apps::run::IcsRequest request;
         request.adiabatic = s.eos == "adiabatic";
         request.mhd = s.mhd;
+        request.kernel = physics::kernel_from_name(opt.kernel);
         if (s.periodic != "file") request.periodic = s.periodic == "on";
         const auto header = apps::run::read_ics_header(s.ics, request);
         if (header.has_magnetic_field && !s.mhd)

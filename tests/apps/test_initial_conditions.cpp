@@ -26,6 +26,7 @@ std::string write_lattice(const std::string& name, bool with_h = true) {
     snap.dimension = 2;
     snap.box_size = {2.0, 1.0, 1.0};
     snap.periodic = {true, true, false};
+    snap.kernel_gamma = 1.778002; // the 2D cubic spline's H / (2 sigma) (Dehnen & Aly 2012)
     const std::size_t n = 16;
     std::vector<double> x(3 * n, 0.0), v(3 * n, 0.0), m(n, 0.125), h(n, 0.3), u(n, 1.5);
     for (std::size_t i = 0; i < n; ++i) {
@@ -80,7 +81,8 @@ TEST(InitialConditions, ReadsASnapshotIntoTheEngineStore) {
     EXPECT_DOUBLE_EQ(p.col(Field::position, 0)[5], 0.75);
     EXPECT_DOUBLE_EQ(p.col(Field::position, 1)[5], 0.375);
     EXPECT_DOUBLE_EQ(p.col(Field::velocity, 0)[5], 0.05);
-    EXPECT_DOUBLE_EQ(p.col(Field::smoothing_length)[5], apps::run::engine_h_from_file(0.3));
+    // SWIFT's h = H / gamma_K in the file; the engine's cubic h = H / 2.
+    EXPECT_NEAR(p.col(Field::smoothing_length)[5], 0.3 * 1.778002 / 2, 1e-6);
     EXPECT_DOUBLE_EQ(p.col(Field::internal_energy)[5], 1.5);
     EXPECT_EQ(p.ids()[5], 105);
     EXPECT_TRUE(ics.smoothing_lengths_from_file);
