@@ -4,9 +4,13 @@
 //   sph-alfven-wave --dim 3 --n 32 --kernel quintic
 #include "apps/alfven_wave/alfven_wave.hpp"
 #include "apps/common/app_main.hpp"
+#include "apps/common/checks.hpp"
 #include "apps/common/mhd_options.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <stdexcept>
 
 namespace {
 
@@ -50,12 +54,35 @@ int main(int argc, char** argv) {
     app.add_option("--dim", dim, "dimension: 2 or 3")
         ->check(CLI::IsMember({2, 3}))
         ->capture_default_str();
-    app.add_option("--periods", periods, "run time in wave periods (overrides --t-end)")
-        ->check(CLI::PositiveNumber)
+    app.add_option("--periods", periods,
+                   "run time in wave periods; the period is 1, so --t-end T is the same as "
+                   "--periods T (give either, or both equal)")
+        ->check(apps::finite_range(0, apps::no_limit, apps::open_low))
         ->capture_default_str();
+    app.get_option("--t-end")->description("end time: the same as --periods (the period is 1)");
+    // --t-end and --periods are one time: resolve it and record both, so that
+    // config.toml (which lists both) reruns the same.
+    app.callback([&] {
+        const bool t_given = app.count("--t-end") > 0, p_given = app.count("--periods") > 0;
+        if (t_given && p_given && opt.t_end != periods)
+            throw std::invalid_argument("--t-end " + apps::short_number(opt.t_end) +
+                                        " and --periods " + apps::short_number(periods) +
+                                        " disagree; the wave period is 1, so they set the same "
+                                        "end time: give one of them");
+        if (t_given)
+            periods = opt.t_end;
+        else
+            opt.t_end = periods;
+        apps::record_default(app, "--t-end", opt.t_end);
+        apps::record_default(app, "--periods", periods);
+        apps::check_mhd(app, mopt);
+        const double n = opt.n;
+        apps::check_memory(dim == 2 ? n * std::round(n * 2 * std::cos(std::numbers::pi / 6))
+                                    : n * n * n / 4,
+                           dim, opt);
+    });
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         apps::CommonOptions o = opt;
-        o.t_end = periods;
         o.dt_out = std::min(o.dt_out, o.t_end);
         return dim == 2 ? run<2>(o, mopt, params) : run<3>(o, mopt, params);
     });

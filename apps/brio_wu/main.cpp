@@ -3,6 +3,7 @@
 //   sph-brio-wu --n 800 --resistivity-switch tp13 --out out/brio-wu
 #include "apps/brio_wu/brio_wu.hpp"
 #include "apps/common/app_main.hpp"
+#include "apps/common/checks.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "io/atomic_file.hpp"
 
@@ -20,6 +21,12 @@ int main(int argc, char** argv) {
                              "[-0.5, 0] holds n/2 of them");
     apps::MhdOptions mopt;
     apps::add_mhd_options(app, mopt);
+    app.callback([&] {
+        apps::check_mhd(app, mopt);
+        const auto tube = apps::brio_wu::config();
+        apps::check_tube_n(tube, opt.n);
+        apps::check_memory(opt.n * (1 + tube.right.rho / tube.left.rho) * tube.half_length, 1, opt);
+    });
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         const auto tube = apps::brio_wu::config();
         auto scene = apps::adiabatic_scene<1>(opt, apps::tube_box_1d(), tube.gamma);

@@ -24,13 +24,17 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
     app.add_option("--out", opt.out, "output folder (snapshots, energy.csv, summary.json)")
         ->capture_default_str();
     app.add_option("--threads", opt.threads, "worker threads (0: all cores)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(int_range(0, 4096))
         ->capture_default_str();
     app.add_option("--t-end", opt.t_end, "end time")
-        ->check(CLI::PositiveNumber)
+        ->check(finite_range(0, no_limit, open_low))
         ->capture_default_str();
     app.add_option("--dt-out", opt.dt_out, "time between snapshots")
-        ->check(CLI::PositiveNumber)
+        ->check(finite_range(0, no_limit, open_low))
+        ->capture_default_str();
+    app.add_option("--max-snapshots", opt.max_snapshots,
+                   "refuse a --dt-out that would write more snapshots than this")
+        ->check(int_range(1, 1000000000))
         ->capture_default_str();
     app.add_option("--kernel", opt.kernel, "smoothing kernel")
         ->check(CLI::IsMember(
@@ -44,10 +48,17 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
     app.add_option("--graph-json", opt.graph_json,
                    "write the step graph (stages, their fields, nodes and edges) as JSON");
     app.add_option("--n", opt.n, "resolution: " + n_meaning)
-        ->check(CLI::PositiveNumber)
+        ->check(int_range(1, 1000000000))
         ->capture_default_str();
-    app.add_option("--hfact", opt.hfact, "h = hfact (m/rho)^(1/d); 0: the kernel's default")
-        ->check(CLI::NonNegativeNumber)
+    // Above hfact ~ 3 the neighbour count (~ (2 R hfact)^d, R the kernel's
+    // radius) runs into the hundreds in 2D and the thousands in 3D, and h
+    // outgrows the tubes' comparison windows: no use for any of these problems.
+    app.add_option("--hfact", opt.hfact,
+                   "h = hfact (m/rho)^(1/d), in [0, 3]; 0: the kernel's default (1.2 cubic, "
+                   "1.0 quintic); above 3 the neighbour count explodes")
+        ->check(finite_range(0, 3, closed,
+                             " (0: the kernel's default; above 3 a particle has hundreds of "
+                             "neighbours in 2D, thousands in 3D)"))
         ->capture_default_str();
     add_bounded(app, "--courant", opt.courant, "Courant factor C_cour", 1e-6, 1.0);
     add_bounded(app, "--force-factor", opt.force_factor, "force timestep factor C_force", 1e-6,
@@ -80,6 +91,7 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
                 "upper clip of the evolved conduction switches", 0.0, 10.0);
     app.add_option("--block-size", opt.block_size,
                    "particles per graph block (0: chosen from N, independent of threads)")
+        ->check(int_range(0, 1000000000))
         ->capture_default_str();
     app.add_flag("--quiet", opt.quiet, "no progress line");
     app.add_flag("--no-plot", opt.no_plot, "skip the PNG plots");
@@ -87,6 +99,7 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
     app.add_option("--body-force", opt.body_force,
                    "a constant external acceleration g: three numbers gx gy gz")
         ->expected(3)
+        ->check(finite_number())
         ->capture_default_str();
     app.add_flag("--describe", opt.describe,
                  "print the stages this scene runs with every effect's declared reads and writes, "
@@ -96,8 +109,8 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
 namespace {
 physics::SwitchLimits limits_from(const std::string& flag, double lo, double hi, double sigma) {
     if (lo > hi)
-        throw std::invalid_argument("--" + flag + "-min (" + std::to_string(lo) +
-                                    ") must not exceed --" + flag + "-max (" + std::to_string(hi) +
+        throw std::invalid_argument("--" + flag + "-min (" + short_number(lo) +
+                                    ") must not exceed --" + flag + "-max (" + short_number(hi) +
                                     ")");
     return {lo, hi, sigma};
 }

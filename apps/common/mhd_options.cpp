@@ -30,11 +30,19 @@ void add_mhd_options(CLI::App& app, MhdOptions& opt) {
                  "drop the Borve et al. (2001) tensile-instability correction");
 }
 
+const std::vector<std::string>& mhd_flags() {
+    static const std::vector<std::string> flags{
+        "--resistivity-switch",   "--alpha-b",     "--alpha-b-min", "--alpha-b-max",
+        "--resistive-signal",     "--no-cleaning", "--sigma",       "--clean-factor",
+        "--no-tensile-correction"};
+    return flags;
+}
+
 engine::MhdConfig mhd_config_from(const MhdOptions& opt) {
     if (opt.alpha_b_min > opt.alpha_b_max)
-        throw std::invalid_argument("--alpha-b-min (" + std::to_string(opt.alpha_b_min) +
+        throw std::invalid_argument("--alpha-b-min (" + short_number(opt.alpha_b_min) +
                                     ") must not exceed --alpha-b-max (" +
-                                    std::to_string(opt.alpha_b_max) + ")");
+                                    short_number(opt.alpha_b_max) + ")");
     engine::MhdConfig cfg;
     if (opt.resistivity_switch == "const")
         cfg.resistivity = engine::ResistivityConst{opt.alpha_b};

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 namespace apps {
 
@@ -26,6 +27,8 @@ struct MhdOptions {
 };
 
 void add_mhd_options(CLI::App& app, MhdOptions& opt);
+// The flags add_mhd_options adds ("--resistivity-switch", ...).
+const std::vector<std::string>& mhd_flags();
 // Throws std::invalid_argument naming the flag when min > max.
 engine::MhdConfig mhd_config_from(const MhdOptions& opt);
 std::string resistivity_name(const engine::MhdConfig& cfg);

@@ -7,6 +7,7 @@
 //   CLI11_PARSE(app, argc, argv);
 #pragma once
 
+#include "apps/common/validators.hpp"
 #include "engine/scene.hpp"
 #include "engine/step_graph.hpp"
 
@@ -45,15 +46,17 @@ struct CommonOptions {
     bool no_snapshots = false;
     bool describe = false;                   // print the stages and declared fields, then exit
     std::vector<double> body_force{0, 0, 0}; // gx gy gz: a constant external acceleration
+    int max_snapshots = 1000;                // refuse a --dt-out that writes more
 };
 
 void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_meaning);
 
-// A numeric flag limited to [lo, hi], with its default shown in --help and config.toml.
+// A numeric flag limited to finite values in [lo, hi] (NaN and Inf refused),
+// with its default shown in --help and config.toml.
 template <class T>
 CLI::Option* add_bounded(CLI::App& app, const std::string& flag, T& value, const std::string& help,
                          double lo, double hi) {
-    return app.add_option(flag, value, help)->check(CLI::Range(lo, hi))->capture_default_str();
+    return app.add_option(flag, value, help)->check(finite_range(lo, hi))->capture_default_str();
 }
 
 engine::Schedule schedule_from(const CommonOptions& opt);

@@ -2,7 +2,9 @@
 
 #include "io/atomic_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,19 +12,70 @@ namespace apps {
 
 using engine::Field;
 
+namespace {
+std::string number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", x);
+    return buf;
+}
+bool whole(double x) {
+    return std::fabs(x - std::round(x)) <= 1e-9 * std::max(1.0, std::fabs(x));
+}
+} // namespace
+
+TubeFit tube_fit(const TubeConfig& cfg, long long n) {
+    const double L = cfg.half_length;
+    const double left = static_cast<double>(n) * L;
+    const double right = static_cast<double>(n) * cfg.right.rho / cfg.left.rho * L;
+    TubeFit f;
+    f.ok =
+        n > 0 && whole(left) && whole(right) && std::round(right) >= 8 && right < 2e9 && left < 2e9;
+    if (f.ok) {
+        f.n_left = static_cast<int>(std::lround(left));
+        f.n_right = static_cast<int>(std::lround(right));
+    }
+    return f;
+}
+
+std::vector<int> valid_tube_n(const TubeConfig& cfg, int n) {
+    std::vector<int> out;
+    for (int k = n - 1; k > 0 && n - k < 100000; --k)
+        if (tube_fit(cfg, k).ok) {
+            out.push_back(k);
+            break;
+        }
+    for (long long k = n + 1; k - n < 100000 && k < 1000000000; ++k)
+        if (tube_fit(cfg, k).ok) {
+            out.push_back(static_cast<int>(k));
+            break;
+        }
+    return out;
+}
+
+void check_tube_n(const TubeConfig& cfg, int n) {
+    const double L = cfg.half_length;
+    const double ratio = cfg.right.rho / cfg.left.rho;
+    if (!tube_fit(cfg, n).ok) {
+        std::string near;
+        for (const int k : valid_tube_n(cfg, n))
+            near += (near.empty() ? "" : " or ") + std::to_string(k);
+        throw std::invalid_argument(
+            "--n: " + std::to_string(n) + " gives " + number(n * L) + " particles in the left " +
+            "half-length " + number(L) + " and " + number(n * ratio * L) +
+            " in the right (rho_R / rho_L = " + number(ratio) + "); both must be whole numbers " +
+            "(equal masses, exact densities) and the right at least 8" +
+            (near.empty() ? std::string() : "; nearest valid --n: " + near));
+    }
+}
+
 engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bool mhd) {
     if (!(cfg.gamma > 1.0))
         throw std::invalid_argument("--gamma: " + std::to_string(cfg.gamma) +
                                     " is not allowed; an adiabatic gas needs gamma > 1");
+    check_tube_n(cfg, n);
     const double L = cfg.half_length;
-    const double ratio = cfg.right.rho / cfg.left.rho;
-    const int n_left = static_cast<int>(std::lround(n * L));
-    const int n_right = static_cast<int>(std::lround(n * ratio * L));
-    if (n <= 0 || std::fabs(n * L - static_cast<double>(n_left)) > 1e-9 || n_right < 8)
-        throw std::invalid_argument("--n: " + std::to_string(n) +
-                                    " must be positive, give a whole number of particles in the "
-                                    "tube half-length " +
-                                    std::to_string(L) + " and at least 8 in the right state");
+    const auto fit = tube_fit(cfg, n);
+    const int n_left = fit.n_left, n_right = fit.n_right;
     const double m = cfg.left.rho * L / static_cast<double>(n_left);
     std::vector<double> x;
     x.reserve(static_cast<std::size_t>(n_left + n_right));

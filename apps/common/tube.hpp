@@ -36,10 +36,23 @@ inline engine::Box<1> tube_box_1d(double half_length = 1.0) {
 }
 
 // n: particles per unit length in the left state; the right state gets
-// round(n rho_R / rho_L) per unit length (equal masses; the right density is
-// then exact to 1/n and u is set so that P is exact). Throws
-// std::invalid_argument naming --n or --gamma when the setup is impossible.
+// n rho_R / rho_L per unit length (equal masses). Both n L and
+// n (rho_R / rho_L) L must be whole numbers, so that both densities are
+// exact: a rounded count would change the problem (Sod at n = 100 would run
+// rho_R = 0.130, not 0.125). Throws std::invalid_argument naming --n (with the
+// nearest valid values) or --gamma when the setup is impossible.
 engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bool mhd);
+
+// Whether n fits the tube exactly, and the particle counts of each half.
+struct TubeFit {
+    bool ok = false;
+    int n_left = 0, n_right = 0;
+};
+TubeFit tube_fit(const TubeConfig& cfg, long long n);
+// Throws the message make_tube_1d gives for an n that does not fit.
+void check_tube_n(const TubeConfig& cfg, int n);
+// The nearest valid n below and above n (either may be missing).
+std::vector<int> valid_tube_n(const TubeConfig& cfg, int n);
 
 // Mean of a particle field over x in [x0, x1] (a plateau measurement).
 struct Plateau {

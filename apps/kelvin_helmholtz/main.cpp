@@ -4,6 +4,7 @@
 //   sph-kelvin-helmholtz --n 128 --out out/kelvin-helmholtz
 //   sph-kelvin-helmholtz --n 128 --mhd --bx 0.1        # magnetised, uniform B_x
 #include "apps/common/app_main.hpp"
+#include "apps/common/checks.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "apps/kelvin_helmholtz/kelvin_helmholtz.hpp"
 
@@ -55,9 +56,21 @@ int main(int argc, char** argv) {
     bool mhd = false;
     double bx = 0.1;
     app.add_flag("--mhd", mhd, "magnetised run: uniform B = (bx, 0, 0), the MHD flags apply");
-    app.add_option("--bx", bx, "B_x of the magnetised run (--mhd)")->capture_default_str();
+    app.add_option("--bx", bx, "B_x of the magnetised run (--mhd)")
+        ->check(apps::finite_number())
+        ->capture_default_str();
     apps::MhdOptions mopt;
     apps::add_mhd_options(app, mopt);
+    app.callback([&] {
+        if (mhd) {
+            apps::check_mhd(app, mopt);
+        } else {
+            apps::refuse_if_set(app, "--bx", "without --mhd (the run is not magnetised)");
+            for (const auto& f : apps::mhd_flags())
+                apps::refuse_if_set(app, f, "without --mhd (the run is not magnetised)");
+        }
+        apps::check_memory(1.5 * opt.n * opt.n, 2, opt);
+    });
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         auto scene = apps::adiabatic_scene<2>(opt, kh::box(), kh::gamma);
         if (mhd) scene.mhd = apps::mhd_config_from(mopt);

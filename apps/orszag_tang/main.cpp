@@ -2,6 +2,7 @@
 //
 //   sph-orszag-tang --n 128 --resistivity-switch tp13 --out out/orszag-tang
 #include "apps/common/app_main.hpp"
+#include "apps/common/checks.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "apps/orszag_tang/orszag_tang.hpp"
 
@@ -21,6 +22,10 @@ int main(int argc, char** argv) {
     // E_mag(0.5) within 0.2 % (docs/results/orszag_tang.md).
     mopt.clean_factor = 3.0;
     apps::add_mhd_options(app, mopt);
+    app.callback([&] {
+        apps::check_mhd(app, mopt);
+        apps::check_memory(static_cast<double>(opt.n) * opt.n, 2, opt);
+    });
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         auto scene =
             apps::adiabatic_scene<2>(opt, apps::orszag_tang::box(), apps::orszag_tang::gamma);

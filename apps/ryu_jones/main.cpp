@@ -2,6 +2,7 @@
 //
 //   sph-ryu-jones --case 2a --n 800 --out out/ryu-jones-2a
 #include "apps/common/app_main.hpp"
+#include "apps/common/checks.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "apps/ryu_jones/ryu_jones.hpp"
 
@@ -10,8 +11,12 @@
 int main(int argc, char** argv) {
     CLI::App app{"sph-ryu-jones: Ryu & Jones (1995) MHD shock tubes, gamma = 5/3"};
     apps::CommonOptions opt;
-    opt.n = 800;
+    // 810, not 800: 2a's rho_R / rho_L = 1 / 1.08 needs n a multiple of 27 for
+    // a whole number of right-state particles (1b and 2b need a multiple of 5).
+    opt.n = 810;
     opt.out = "out/ryu-jones";
+    opt.t_end = 0;  // 0 until parsed: the case's time (recorded resolved)
+    opt.dt_out = 0; // the same: t-end / 4
     apps::add_common_options(app, opt,
                              "particles per unit length in the left state (the tube is [-2, 2), "
                              "compared on [-0.5, 0.5])");
@@ -21,11 +26,33 @@ int main(int argc, char** argv) {
     app.add_option("--case", which, "tube: 1a, 1b, 2a (seven waves) or 2b")
         ->check(CLI::IsMember({"1a", "1b", "2a", "2b"}))
         ->capture_default_str();
+    app.get_option("--t-end")
+        ->description("end time (default: the case's, 1a 0.08, 1b 0.03, 2a 0.2, 2b 0.035)")
+        ->default_str("");
+    app.get_option("--dt-out")
+        ->description("time between snapshots (default: t-end / 4)")
+        ->default_str("");
+    // The paper's time unless overridden, resolved before config.toml,
+    // summary.json and the snapshots record it, so that a rerun from
+    // config.toml runs the same.
+    app.callback([&] {
+        const auto rj = apps::ryu_jones::make_case(which);
+        if (app.count("--t-end") == 0) {
+            opt.t_end = rj.t_end;
+            apps::record_default(app, "--t-end", opt.t_end);
+        }
+        if (app.count("--dt-out") == 0) {
+            opt.dt_out = opt.t_end / 4;
+            apps::record_default(app, "--dt-out", opt.dt_out);
+        }
+        apps::check_mhd(app, mopt);
+        apps::check_tube_n(rj.tube, opt.n);
+        apps::check_memory(opt.n * (1 + rj.tube.right.rho / rj.tube.left.rho) * rj.tube.half_length,
+                           1, opt);
+    });
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         const auto rj = apps::ryu_jones::make_case(which);
-        apps::CommonOptions o = opt;
-        if (app.count("--t-end") == 0) o.t_end = rj.t_end; // the paper's time unless overridden
-        if (app.count("--dt-out") == 0) o.dt_out = o.t_end / 4;
+        const apps::CommonOptions& o = opt;
         auto scene =
             apps::adiabatic_scene<1>(o, apps::tube_box_1d(rj.tube.half_length), rj.tube.gamma);
         scene.mhd = apps::mhd_config_from(mopt);

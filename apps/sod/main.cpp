@@ -3,6 +3,8 @@
 //   sph-sod --n 800 --out out/sod            # 400 particles in the left half
 //   sph-sod --dim 3 --n 64 --gamma 1.6666667
 #include "apps/common/app_main.hpp"
+#include "apps/common/checks.hpp"
+#include "apps/common/tube.hpp"
 #include "apps/sod/sod.hpp"
 
 #include <cstdio>
@@ -61,7 +63,29 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({1, 3}))
         ->capture_default_str();
     app.add_option("--gamma", cfg.gamma, "adiabatic index (REFERENCES.md tabulates 1.4 and 5/3)")
+        ->check(apps::finite_range(1, apps::no_limit, apps::open_low))
         ->capture_default_str();
+    // Before any output is written: an n that does not fit the lattice, or a
+    // tube too large for the memory.
+    app.callback([&] {
+        cfg.n = opt.n;
+        if (dim == 1) {
+            apps::TubeConfig tube;
+            tube.left.rho = cfg.rho_left;
+            tube.right.rho = cfg.rho_right;
+            apps::check_tube_n(tube, opt.n);
+            apps::check_memory(opt.n * (1 + cfg.rho_right / cfg.rho_left), 1, opt);
+        } else {
+            // 16 x 16 left-state cells across and at least 16 along a unit
+            // length, so that the tube is wider than the kernel.
+            if (opt.n < 16 || opt.n % 4 != 0)
+                throw std::invalid_argument("--n: " + std::to_string(opt.n) +
+                                            " is not allowed with --dim 3; the 3D tube needs a "
+                                            "multiple of 4 (equal masses on the two lattices), "
+                                            "at least 16");
+            apps::check_memory(288.0 * opt.n, 3, opt); // 256 n left, 32 n right
+        }
+    });
     return apps::app_main(app, argc, argv, opt, [&](const auto& params) {
         cfg.n = opt.n;
         return dim == 1 ? run<1>(opt, cfg, params) : run<3>(opt, cfg, params);

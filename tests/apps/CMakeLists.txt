@@ -13,6 +13,20 @@ add_test(NAME sph_brio_wu_cli
                  ${CMAKE_CURRENT_BINARY_DIR}/mhd-cli)
 set_tests_properties(sph_brio_wu_cli PROPERTIES TIMEOUT 300)
 
+# Bad input in every app exits 2 with a message naming the flag, key or file
+# (tests/apps/test_bad_input.sh); one test per app so that ctest -j runs them together.
+foreach(app sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz)
+  add_test(NAME bad_input_${app}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                   ${CMAKE_CURRENT_BINARY_DIR}/bad-input-${app} ${app})
+  set_tests_properties(bad_input_${app} PROPERTIES TIMEOUT 120)
+endforeach()
+
+# Every app reruns bitwise from the config.toml it wrote.
+add_test(NAME config_replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_config_replay.sh
+                                    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_CURRENT_BINARY_DIR}/replay)
+set_tests_properties(config_replay PROPERTIES TIMEOUT 300)
+
 # Dissipation switches on Sod and a sound wave (issue 4).
 spmhd_test(test_switch_problems test_switches.cpp)
 

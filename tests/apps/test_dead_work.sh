@@ -13,7 +13,7 @@ check() {
     echo "FAIL: $app $*:"; echo "$out" | grep -E "dead work|error" ; failures=$((failures + 1))
   fi
 }
-small() { case "$1" in sph-sod|sph-brio-wu|sph-ryu-jones) echo "--n 200";; *) echo "--n 16";; esac; }
+small() { case "$1" in sph-sod|sph-brio-wu) echo "--n 200";; sph-ryu-jones) echo "--n 216";; *) echo "--n 16";; esac; }
 for app in sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz; do
   n=$(small "$app")
   check "$app" $n

@@ -112,8 +112,9 @@ void expect_plateaus(const std::string& which, int n, const std::vector<Region>&
 // x = -0.1916, 0.0287, 0.0520, 0.1151, 0.1804, 0.2055, 0.4528. The two
 // narrow regions next to the rotational discontinuities (~0.025 wide) are
 // the hard part: at n = 800 the left one holds 12 particles inside its
-// window and reads B_z 3.7 % low; n = 1600 (25 particles, 40 h across the
-// region) resolves it.
+// window and reads B_z 3.7 % low; n = 1620 (25 particles, 40 h across the
+// region; a multiple of 27, so that 2a's right state, rho 1 against 1.08,
+// holds a whole number of particles) resolves it.
 TEST(RyuJones, Case2aPlateausMatchThePaperTables) {
     const std::vector<Region> regions = {
         {"behind left fast shock",
@@ -142,7 +143,7 @@ TEST(RyuJones, Case2aPlateausMatchThePaperTables) {
          {1.3090, 1.5844, 0.53432, -0.094572, -0.047286, 1.5078, 0.75392}},
     };
     // Ranges over the tabulated states: v_y 0.22157 - (-0.18411), v_z 0.55686 - (-0.047286).
-    expect_plateaus("2a", 1600, regions, 0.03 * 0.40568, 0.03 * 0.60415);
+    expect_plateaus("2a", 1620, regions, 0.03 * 0.40568, 0.03 * 0.60415);
 }
 
 // Case 1a at t = 0.08: colliding flows (v_x = +-10) make two strong fast
@@ -172,7 +173,7 @@ TEST(RyuJones, Case1aPlateausMatchThePaperTables) {
 TEST(RyuJones, TubesConserveEnergy) {
     EXPECT_LT(run_energy_error("1b", 400), 1e-3);
     EXPECT_LT(run_energy_error("2b", 400), 1e-3);
-    EXPECT_LT(run_energy_error("2a", 200), 1e-3);
+    EXPECT_LT(run_energy_error("2a", 216), 1e-3);
 }
 
 } // namespace
