@@ -15,7 +15,7 @@ out=docs/results/stages.md
     echo
     echo "## $app"
     echo
-    case "$app" in sph-sod|sph-brio-wu|sph-ryu-jones) n=200;; *) n=16;; esac
+    case "$app" in sph-sod|sph-brio-wu) n=200;; sph-ryu-jones) n=216;; *) n=16;; esac
     "$bin/$app" --describe --n "$n" --out "$(mktemp -d)" | sed 's/^\(sph-[a-z-]*\): [0-9]* particles, effects:/Effects:/'
   done
 } > "$out"

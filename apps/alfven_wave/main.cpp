@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     int dim = 2;
     double periods = 1.0;
     app.add_option("--dim", dim, "dimension: 2 or 3")
-        ->check(CLI::IsMember({2, 3}))
+        ->check(apps::int_range(2, 3))
         ->capture_default_str();
     app.add_option("--periods", periods,
                    "run time in wave periods; the period is 1, so --t-end T is the same as "

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     apps::sod::SodConfig cfg;
     int dim = 1;
     app.add_option("--dim", dim, "dimension: 1 (line) or 3 (lattice tube, 16 x 16 cells across)")
+        ->check(apps::int_range(1, 3))
         ->check(CLI::IsMember({1, 3}))
         ->capture_default_str();
     app.add_option("--gamma", cfg.gamma, "adiabatic index (REFERENCES.md tabulates 1.4 and 5/3)")

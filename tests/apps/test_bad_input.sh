@@ -155,7 +155,8 @@ done
 expect_error sph-sod "--gamma;;not a finite number" --gamma inf
 expect_error sph-sod "--gamma;;not a finite number" --gamma nan
 expect_error sph-sod "--gamma: 1 is not > 1" --gamma 1
-expect_error sph-sod "--dim" --dim 2
+expect_error sph-sod "--dim: 2 not in {1,3}" --dim 2
+expect_error sph-sod "--dim: abc is not an integer" --dim abc
 expect_error sph-sod "--n: 4;;--dim 3" --dim 3 --n 4
 expect_error sph-sod "--n: 100;;12.5;;nearest valid --n: 96 or 104" --n 100
 expect_error sph-sod "--n 900000000;;memory;;MemAvailable" --n 900000000
@@ -168,7 +169,8 @@ expect_error sph-ryu-jones "--dt-out 1e-6;;--t-end 0.08;;snapshots" --case 1a --
 expect_error sph-alfven-wave "--periods;;not a finite number" --periods nan
 expect_error sph-alfven-wave "--periods: 0 is not > 0" --periods 0
 expect_error sph-alfven-wave "--t-end 2 and --periods 1 disagree" --t-end 2 --periods 1
-expect_error sph-alfven-wave "--dim" --dim 1
+expect_error sph-alfven-wave "--dim: 1 is not in [2, 3]" --dim 1
+expect_error sph-alfven-wave "--dim: nan is not an integer" --dim nan
 expect_error sph-alfven-wave "--n 1000000;;memory" --n 1000000
 expect_error sph-orszag-tang "--n 1000000;;memory" --n 1000000
 expect_error sph-kelvin-helmholtz "--n 1000000;;memory" --n 1000000

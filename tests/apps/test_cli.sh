@@ -8,10 +8,10 @@ rm -rf "$work"; mkdir -p "$work"
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-expect_error() { # expect_error "words the message must contain" args...
+expect_error() { # expect_error "words the message must contain" args...: exit 2 (bad input)
   local want="$1"; shift
   local out; out=$("$app" "$@" --out "$work/bad" 2>&1); local rc=$?
-  [ $rc -ne 0 ] || fail "'$*' exited 0"
+  [ $rc -eq 2 ] || fail "'$*' exited $rc, not 2"
   echo "$out" | grep -qi -- "$want" || fail "'$*' did not mention '$want': $out"
 }
 
@@ -25,6 +25,38 @@ expect_error "--gamma" --gamma 1.0
 expect_error "--n" --n 40
 expect_error "missing.toml" --config "$work/missing.toml"
 expect_error "--schedule" --schedule sometimes
+# NaN and Inf pass no range; numbers print short; integers say so.
+expect_error "--t-end: nan is not a finite number" --t-end nan
+expect_error "--dt-out: nan is not a finite number" --dt-out nan
+expect_error "--courant: nan is not a finite number" --courant nan
+expect_error "--alpha: nan is not a finite number" --alpha nan
+expect_error "--gamma: inf is not a finite number" --gamma inf
+expect_error "--t-end: 0 is not > 0" --t-end 0
+expect_error "--n: abc is not an integer" --n abc
+expect_error "--hfact: 100 is not in \[0, 3\]" --hfact 100
+expect_error "--block-size: -1 is not in" --block-size -1
+# Input that used to exit 4 (std::bad_alloc) or run a different problem.
+expect_error "--n: 100000000000 is not in" --n 100000000000
+expect_error "MemAvailable" --n 900000000
+expect_error "--dim 3" --dim 3 --n 4
+expect_error "nearest valid --n: 96 or 104" --n 100
+expect_error "--max-snapshots 1000" --dt-out 1e-300
+expect_error "--alpha-min 0.2 has no effect with --viscosity-switch const" --alpha-min 0.2
+expect_error "--alpha-min (0.6) must not exceed --alpha-max (0.5)" --viscosity-switch cd10 --alpha-min 0.6 --alpha-max 0.5
+# Config files: misspelt keys, sections, duplicates, garbage, binary, malformed values.
+printf 'viscosity-swich = "cd10"\n' > "$work/typo.toml"
+expect_error "unknown key 'viscosity-swich'; did you mean 'viscosity-switch'" --config "$work/typo.toml"
+expect_error "typo.toml:1" --config "$work/typo.toml"
+printf '[numerics]\ncourant = 0.2\n' > "$work/section.toml"
+expect_error "unknown section \[numerics\]" --config "$work/section.toml"
+printf 't-end = 0.01\nt-end = 0.02\n' > "$work/twice.toml"
+expect_error "key 't-end' is given twice" --config "$work/twice.toml"
+printf 'hello world\n' > "$work/garbage.toml"
+expect_error "not a 'key = value' line" --config "$work/garbage.toml"
+head -c 2000 "$app" > "$work/binary.toml"
+expect_error "not a text config file" --config "$work/binary.toml"
+printf 't-end = 0.01kernel = "cubic"\n' > "$work/malformed.toml"
+expect_error "the value of 't-end' is malformed" --config "$work/malformed.toml"
 
 # A short run with every output.
 "$app" --n 160 --t-end 0.05 --dt-out 0.025 --out "$work/run" --trace "$work/run/trace.json" \
@@ -55,7 +87,10 @@ assert rows[0].startswith("time,step,kinetic,thermal,total"), rows[0]
 assert len(rows) > 3
 PY
 
-# The resolved configuration reproduces the run when read back.
+# The resolved configuration reproduces the run when read back, and --dt-out
+# above the snapshot limit runs with --max-snapshots raised.
+"$app" --n 64 --t-end 0.0012 --dt-out 1e-6 --max-snapshots 1201 --no-snapshots --out "$work/many" \
+  --no-plot --quiet > /dev/null 2>&1 || fail "--max-snapshots did not raise the snapshot limit"
 "$app" --config "$work/run/config.toml" --out "$work/rerun" --trace "" --quiet --no-plot > /dev/null 2>&1 \
   || fail "rerun from the written config failed"
 cmp -s <(grep -v wall "$work/run/energy.csv") <(grep -v wall "$work/rerun/energy.csv") \

@@ -8,13 +8,21 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 expect_error() {
   local want="$1"; shift
   local out; out=$("$app" "$@" --out "$work/bad" 2>&1); local rc=$?
-  [ $rc -ne 0 ] || fail "'$*' exited 0"
+  [ $rc -eq 2 ] || fail "'$*' exited $rc, not 2"
   echo "$out" | grep -qi -- "$want" || fail "'$*' did not mention '$want': $out"
 }
 "$app" --help | grep -q -- "--resistivity-switch" || fail "--help does not list --resistivity-switch"
 expect_error "--resistivity-switch" --resistivity-switch magic
 expect_error "--alpha-b-min" --alpha-b-min 0.5 --alpha-b-max 0.1
 expect_error "--alpha-b" --alpha-b -1
+expect_error "--alpha-b-max: nan is not a finite number" --alpha-b-max nan
+expect_error "--clean-factor: inf is not a finite number" --clean-factor inf
+expect_error "--alpha-b-min 0.1 has no effect with --resistivity-switch const" --resistivity-switch const --alpha-b-min 0.1
+expect_error "--alpha-b 0.5 has no effect with --resistivity-switch tp13" --alpha-b 0.5
+expect_error "--sigma 0.5 has no effect with --no-cleaning" --no-cleaning --sigma 0.5
+expect_error "nearest valid --n: 800 or 808" --n 804
+printf 'resistivity-swich = "pm05"\n' > "$work/typo.toml"
+expect_error "did you mean 'resistivity-switch'" --config "$work/typo.toml"
 
 "$app" --n 320 --t-end 0.02 --dt-out 0.01 --out "$work/run" --quiet > "$work/run.log" 2>&1 \
   || fail "short run failed: $(cat "$work/run.log")"
