@@ -1,5 +1,5 @@
 spmhd_test(test_apps test_sod.cpp test_brio_wu.cpp test_orszag_tang.cpp test_alfven_wave.cpp test_ryu_jones.cpp
-           test_kelvin_helmholtz.cpp)
+           test_kelvin_helmholtz.cpp test_config_check.cpp)
 target_link_libraries(test_apps PRIVATE spmhd_brio_wu spmhd_orszag_tang spmhd_alfven spmhd_ryu_jones
                       spmhd_kelvin_helmholtz)
 
