@@ -199,9 +199,9 @@ Checkpoint read_checkpoint(const std::string& path) {
     return cp;
 }
 
-std::string checkpoint_config(const std::string& path) {
+CheckpointOrigin checkpoint_origin(const std::string& path) {
     const Reader r(path, read_checkpoint_group(path));
-    return r.text("config");
+    return {r.text("app"), r.text("config")};
 }
 
 template io::SnapshotData snapshot_data<1>(const engine::Simulation<1>&,

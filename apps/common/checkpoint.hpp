@@ -48,7 +48,10 @@ void write_checkpoint(const std::string& path, const engine::Simulation<Dim>& si
 
 // Throws std::invalid_argument naming the file when it is not a checkpoint.
 Checkpoint read_checkpoint(const std::string& path);
-// The resolved configuration recorded in a checkpoint (for --restart).
-std::string checkpoint_config(const std::string& path);
+// The app and the resolved configuration recorded in a checkpoint (for --restart).
+struct CheckpointOrigin {
+    std::string app, config;
+};
+CheckpointOrigin checkpoint_origin(const std::string& path);
 
 } // namespace apps

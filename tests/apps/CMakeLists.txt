@@ -1,5 +1,5 @@
 spmhd_test(test_apps test_sod.cpp test_brio_wu.cpp test_orszag_tang.cpp test_alfven_wave.cpp test_ryu_jones.cpp
-           test_kelvin_helmholtz.cpp)
+           test_kelvin_helmholtz.cpp test_config_check.cpp)
 target_link_libraries(test_apps PRIVATE spmhd_brio_wu spmhd_orszag_tang spmhd_alfven spmhd_ryu_jones
                       spmhd_kelvin_helmholtz)
 
@@ -18,6 +18,20 @@ add_test(NAME sph_brio_wu_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_mhd_cli.sh $<TARGET_FILE:sph-brio-wu>
                  ${CMAKE_CURRENT_BINARY_DIR}/mhd-cli)
 set_tests_properties(sph_brio_wu_cli PROPERTIES TIMEOUT 300)
+
+# Bad input in every app exits 2 with a message naming the flag, key or file
+# (tests/apps/test_bad_input.sh); one test per app so that ctest -j runs them together.
+foreach(app sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz)
+  add_test(NAME bad_input_${app}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                   ${CMAKE_CURRENT_BINARY_DIR}/bad-input-${app} ${app})
+  set_tests_properties(bad_input_${app} PROPERTIES TIMEOUT 120)
+endforeach()
+
+# Every app reruns bitwise from the config.toml it wrote.
+add_test(NAME config_replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_config_replay.sh
+                                    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_CURRENT_BINARY_DIR}/replay)
+set_tests_properties(config_replay PROPERTIES TIMEOUT 300)
 
 # Dissipation switches on Sod and a sound wave (issue 4).
 spmhd_test(test_switch_problems test_switches.cpp)

@@ -20,7 +20,7 @@ cases=(
   "sod|sph-sod|--n 200 --viscosity-switch cd10 --conductivity-switch tp"
   "sod3d|sph-sod|--dim 3 --n 32 --kernel wendland-c2 --hfact 1.7"
   "brio-wu|sph-brio-wu|--n 200 --resistivity-switch tp13"
-  "ryu-jones|sph-ryu-jones|--case 2a --n 200 --resistivity-switch pm05"
+  "ryu-jones|sph-ryu-jones|--case 2a --n 216 --resistivity-switch pm05"
   "alfven2d|sph-alfven-wave|--n 16 --viscosity-switch mm97"
   "alfven3d|sph-alfven-wave|--dim 3 --n 12"
   "orszag-tang|sph-orszag-tang|--n 24"
