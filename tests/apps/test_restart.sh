@@ -57,6 +57,37 @@ out=$("$bin/sph-sod" --restart "$work/nothing.hdf5" 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$out" | grep -q "nothing.hdf5" || fail "--restart of a missing file: rc $rc: $out"
 [ -e "$work/other" ] && fail "a refused restart created its --out folder"
 
+# sph-run restarts too (its checkpoint records --ics; the file is read again).
+"$bin/sph-run" --ics "$work/sod/straight/snapshot_0000.hdf5" --gamma 1.4 "${quiet[@]}" --max-steps 20 \
+  --out "$work/run/straight" > "$work/run.log" 2>&1 || fail "sph-run straight failed: $(tail -3 "$work/run.log")"
+"$bin/sph-run" --ics "$work/sod/straight/snapshot_0000.hdf5" --gamma 1.4 "${quiet[@]}" --max-steps 10 \
+  --out "$work/run/split" >> "$work/run.log" 2>&1 || fail "sph-run first half failed: $(tail -3 "$work/run.log")"
+"$bin/sph-run" --restart "$work/run/split/checkpoint.hdf5" --max-steps 20 "${quiet[@]}" >> "$work/run.log" 2>&1 \
+  || fail "sph-run restart failed: $(tail -3 "$work/run.log")"
+why=$("$py" "$compare" "$work/run/straight/checkpoint.hdf5" "$work/run/split/checkpoint.hdf5") \
+  || fail "sph-run: 20 steps straight and 10 + restart + 10 differ: $why"
+
+# ---- output folders --------------------------------------------------------
+d="$work/sod/straight"
+before=$(md5sum "$d/config.toml" "$d/energy.csv" | md5sum)
+out=$("$bin/sph-sod" --n 200 "${quiet[@]}" --out "$d" 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q -- "--overwrite" || fail "a rerun into another run's folder: rc $rc: $out"
+# Bad input never touches a folder, not even with --overwrite.
+out=$("$bin/sph-sod" --n 201 "${quiet[@]}" --out "$d" --overwrite 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "--n 201 (bad input) exited $rc: $out"
+[ "$(md5sum "$d/config.toml" "$d/energy.csv" | md5sum)" = "$before" ] \
+  || fail "a run refused as bad input changed the folder it was refused for"
+"$bin/sph-sod" --n 104 "${quiet[@]}" --out "$work/fresh-bad" --alpha nan > /dev/null 2>&1
+[ -e "$work/fresh-bad" ] && fail "a run refused as bad input created its --out folder"
+# --overwrite replaces the old run's files, and a killed writer's temporary goes.
+touch "$d/snapshot_0099.hdf5" "$d/energy.csv.tmp.999999" "$d/notes.txt"
+"$bin/sph-sod" --n 104 --t-end 0.01 --dt-out 0.01 "${quiet[@]}" --out "$d" --overwrite > /dev/null 2>&1 \
+  || fail "--overwrite run failed"
+[ -e "$d/snapshot_0099.hdf5" ] && fail "--overwrite left the old run's snapshot_0099.hdf5"
+[ -e "$d/energy.csv.tmp.999999" ] && fail "a stale temporary file was not removed"
+[ -e "$d/notes.txt" ] || fail "--overwrite removed a file that is not the run's (notes.txt)"
+grep -q "^n=104" "$d/config.toml" || fail "--overwrite did not write the new config.toml"
+
 # ---- SIGINT and SIGKILL on a run of a few seconds ------------------------
 long=(--n 48 --t-end 0.5 --dt-out 0.1 "${quiet[@]}")
 "$bin/sph-orszag-tang" "${long[@]}" --out "$work/whole" > "$work/whole.log" 2>&1 \
