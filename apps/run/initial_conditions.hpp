@@ -25,8 +25,8 @@
 #pragma once
 
 #include "engine/neighbours.hpp"
-#include "physics/kernels.hpp"
 #include "engine/particles.hpp"
+#include "physics/kernels.hpp"
 
 #include <array>
 #include <cstddef>
