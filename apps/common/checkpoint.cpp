@@ -1,5 +1,6 @@
 #include "apps/common/checkpoint.hpp"
 
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -119,6 +120,11 @@ private:
 };
 
 io::Group read_checkpoint_group(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw std::invalid_argument("--restart: " + path + ": no such file");
+    if (!io::is_hdf5_file(path))
+        throw std::invalid_argument("--restart: " + path + " is not an HDF5 file");
     try {
         return io::read_group(path, group_name);
     } catch (const std::exception& e) {
