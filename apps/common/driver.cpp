@@ -422,7 +422,8 @@ std::vector<std::pair<double, double>> Run<Dim>::history(const std::string& colu
 // A new energy.csv with its header, or (restart) the old one cut back to the
 // rows the checkpoint had written; then appended row by row.
 template <int Dim>
-void Run<Dim>::open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t keep_rows) {
+void Run<Dim>::open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t keep_rows,
+                               const std::string& previous) {
     const std::string path = opt_.out + "/energy.csv";
     std::string header = "time,step";
     for (const auto& name : sim.diagnostics().names())
@@ -431,7 +432,7 @@ void Run<Dim>::open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t
         header += "," + column.name;
     std::string text = header + "\n";
     if (keep_rows > 0) {
-        std::ifstream old(path);
+        std::ifstream old(previous);
         std::string line;
         std::getline(old, line); // the old header
         std::uint64_t kept = 0;
@@ -443,7 +444,7 @@ void Run<Dim>::open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t
             std::fprintf(stderr,
                          "note: %s holds %llu of the %llu rows before the checkpoint; the new "
                          "rows follow them\n",
-                         path.c_str(), static_cast<unsigned long long>(kept),
+                         previous.c_str(), static_cast<unsigned long long>(kept),
                          static_cast<unsigned long long>(keep_rows));
         energy_rows_ = kept;
     }
@@ -515,10 +516,14 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         while (next_out <= sim.time() && next_out < opt_.t_end)
             next_out = std::min(next_out + opt_.dt_out, opt_.t_end);
     }
+    // Continuing in the checkpoint's own folder keeps its files; another folder is a new one.
+    std::error_code ec;
     const std::filesystem::path checkpoint_in =
         restarting ? std::filesystem::path(opt_.restart).parent_path() : "";
-    prepare_folder(opt_, restarting && std::filesystem::equivalent(
-                                           checkpoint_in.empty() ? "." : checkpoint_in, opt_.out));
+    const bool continuing =
+        restarting &&
+        std::filesystem::equivalent(checkpoint_in.empty() ? "." : checkpoint_in, opt_.out, ec);
+    prepare_folder(opt_, continuing);
     sim.set_schedule(schedule_from(opt_));
     sim.enable_trace(!opt_.trace.empty());
     nlohmann::json summary = {{"app", app_},
@@ -566,10 +571,10 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     SignalGuard signals;
     try {
         if (restarting) {
-            open_energy_csv(sim, keep_rows);
+            open_energy_csv(sim, keep_rows, (checkpoint_in / "energy.csv").string());
         } else {
             sim.initialise();
-            open_energy_csv(sim, 0);
+            open_energy_csv(sim, 0, "");
             log_row(sim);
             output();
         }

@@ -100,7 +100,10 @@ private:
         Column value;
         std::vector<double> values; // one per step
     };
-    void open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t keep_rows);
+    // A new energy.csv; on a restart it starts with the first `keep_rows` rows
+    // of `previous` (the checkpoint's folder's energy.csv).
+    void open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t keep_rows,
+                         const std::string& previous);
     void log_row(const engine::Simulation<Dim>& sim);
 
     CommonOptions opt_;

@@ -47,6 +47,14 @@ for c in "${cases[@]}"; do
   echo "$name: 20 steps straight = 10 + restart + 10, bitwise"
 done
 
+# A restart into another folder continues there: the same final state.
+"$bin/sph-sod" --restart "$work/sod/split/checkpoint.hdf5" --max-steps 20 --out "$work/sod/elsewhere" \
+  "${quiet[@]}" > "$work/sod.elsewhere.log" 2>&1 || fail "a restart into a new folder failed: $(tail -3 "$work/sod.elsewhere.log")"
+why=$("$py" "$compare" "$work/sod/straight/checkpoint.hdf5" "$work/sod/elsewhere/checkpoint.hdf5") \
+  || fail "a restart into a new folder differs: $why"
+cmp -s "$work/sod/straight/energy.csv" "$work/sod/elsewhere/energy.csv" \
+  || fail "a restart into a new folder: energy.csv lacks the rows before the checkpoint"
+
 # A restart refuses to change the physics, and a checkpoint of another app.
 d="$work/sod/split"
 out=$("$bin/sph-sod" --restart "$d/checkpoint.hdf5" --alpha 0.5 2>&1); rc=$?
