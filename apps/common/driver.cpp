@@ -616,18 +616,21 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         }
         if (pending_signal != 0 && result.status == "ok") result.status = "interrupted";
         checkpoint();
+        const std::string how_to_continue = opt_.no_snapshots
+                                                ? " (no checkpoint was written: --no-snapshots)"
+                                                : "; continue with --restart " + checkpoint_path;
         if (result.status == "interrupted") {
             result.exit_code = 128 + pending_signal;
             result.message = std::string("interrupted by ") + signal_name(pending_signal);
             std::cerr << "\n"
                       << app_ << ": " << result.message << " at step " << sim.steps()
-                      << ", t = " << sim.time() << "; continue with --restart " << checkpoint_path
-                      << "\n";
+                      << ", t = " << sim.time() << how_to_continue << "\n";
         } else if (result.status == "stopped") {
             result.message = "stopped after --max-steps " + std::to_string(opt_.max_steps);
             std::cerr << app_ << ": " << result.message << " at t = " << sim.time()
-                      << "; continue with --restart " << checkpoint_path
-                      << " (with --max-steps 0 to run on to t_end)\n";
+                      << how_to_continue
+                      << (opt_.no_snapshots ? "" : " (with --max-steps 0 to run on to t_end)")
+                      << "\n";
         }
     } catch (const engine::NumericalError& e) {
         result.exit_code = exit_unstable;
