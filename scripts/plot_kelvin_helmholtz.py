@@ -113,7 +113,7 @@ def density_maps(folder, title, times, pixels):
     cax = fig.add_axes((0.91, 0.12, 0.02, 0.76))
     fig.colorbar(im, cax=cax, label="density")
     out = os.path.join(folder, "kh_density.png")
-    fig.savefig(out, dpi=100)
+    fig.savefig(out, dpi=100, bbox_inches="tight")  # keeps the colour bar label
     plt.close(fig)
     print(f"plot_kelvin_helmholtz: wrote {out}")
 
