@@ -58,42 +58,50 @@ void refuse_if_set(const CLI::App& app, const std::string& flag, const std::stri
     throw std::invalid_argument(flag + v + " has no effect " + because);
 }
 
+namespace {
+
+// One dissipation switch's flags: the constant switch takes `value_flag`, the
+// evolved ones move between `min_flag` and `max_flag`.
+struct SwitchFlags {
+    std::string switch_flag, choice, value_flag, min_flag, max_flag;
+    std::string evolved;    // "mm97, cd10 and tp"
+    std::string moves_note; // added to the refusal of value_flag
+    double min, max;
+    std::string min_note; // says where a defaulted min came from
+};
+
+// Refuses the flags the chosen switch ignores, and min above max.
+void check_switch(const CLI::App& app, const SwitchFlags& f) {
+    if (f.choice == "const") {
+        for (const auto& flag : {f.min_flag, f.max_flag})
+            refuse_if_set(app, flag,
+                          "with " + f.switch_flag + " const (it clips the evolved switches " +
+                              f.evolved + "; the constant switch takes " + f.value_flag + ")");
+        return;
+    }
+    refuse_if_set(app, f.value_flag,
+                  "with " + f.switch_flag + " " + f.choice + " (" + f.value_flag +
+                      " is the constant switch's value" + f.moves_note + ")");
+    if (f.min > f.max)
+        throw std::invalid_argument(f.min_flag + " (" + short_number(f.min) + f.min_note +
+                                    ") must not exceed " + f.max_flag + " (" + short_number(f.max) +
+                                    ")");
+}
+
+} // namespace
+
 void check_common(const CLI::App& app, const CommonOptions& opt) {
     const bool visc_const = opt.viscosity_switch == "const";
     const bool cond_const = opt.conductivity_switch == "const";
-    if (visc_const) {
-        for (const char* f : {"--alpha-min", "--alpha-max"})
-            refuse_if_set(app, f,
-                          "with --viscosity-switch const (it clips the evolved switches mm97, "
-                          "cd10 and tp; the constant switch takes --alpha)");
-    } else {
-        refuse_if_set(app, "--alpha",
-                      "with --viscosity-switch " + opt.viscosity_switch +
-                          " (--alpha is the constant switch's value; the evolved switch moves "
-                          "between --alpha-min and --alpha-max)");
-        const double lo = opt.alpha_min >= 0               ? opt.alpha_min
-                          : opt.viscosity_switch == "mm97" ? 0.1
-                                                           : 0.0;
-        if (lo > opt.alpha_max)
-            throw std::invalid_argument(
-                "--alpha-min (" + short_number(lo) +
-                (opt.alpha_min < 0 ? ", the default of " + opt.viscosity_switch : std::string()) +
-                ") must not exceed --alpha-max (" + short_number(opt.alpha_max) + ")");
-    }
-    if (cond_const) {
-        for (const char* f : {"--alpha-u-min", "--alpha-u-max"})
-            refuse_if_set(app, f,
-                          "with --conductivity-switch const (it clips the evolved switches "
-                          "price08 and tp; the constant switch takes --alpha-u)");
-    } else {
-        refuse_if_set(app, "--alpha-u",
-                      "with --conductivity-switch " + opt.conductivity_switch +
-                          " (--alpha-u is the constant switch's value)");
-        if (opt.alpha_u_min > opt.alpha_u_max)
-            throw std::invalid_argument("--alpha-u-min (" + short_number(opt.alpha_u_min) +
-                                        ") must not exceed --alpha-u-max (" +
-                                        short_number(opt.alpha_u_max) + ")");
-    }
+    const bool visc_min_default = opt.alpha_min < 0;
+    check_switch(
+        app, {"--viscosity-switch", opt.viscosity_switch, "--alpha", "--alpha-min", "--alpha-max",
+              "mm97, cd10 and tp", "; the evolved switch moves between --alpha-min and --alpha-max",
+              visc_min_default ? (opt.viscosity_switch == "mm97" ? 0.1 : 0.0) : opt.alpha_min,
+              opt.alpha_max, visc_min_default ? ", the default of " + opt.viscosity_switch : ""});
+    check_switch(app,
+                 {"--conductivity-switch", opt.conductivity_switch, "--alpha-u", "--alpha-u-min",
+                  "--alpha-u-max", "price08 and tp", "", opt.alpha_u_min, opt.alpha_u_max, ""});
     if (visc_const && cond_const)
         refuse_if_set(app, "--decay-sigma",
                       "with --viscosity-switch const and --conductivity-switch const (it is the "
@@ -112,20 +120,8 @@ void check_snapshot_count(const CommonOptions& opt) {
 }
 
 void check_mhd(const CLI::App& app, const MhdOptions& m) {
-    if (m.resistivity_switch == "const") {
-        for (const char* f : {"--alpha-b-min", "--alpha-b-max"})
-            refuse_if_set(app, f,
-                          "with --resistivity-switch const (it clips the evolved switches pm05 "
-                          "and tp13; the constant switch takes --alpha-b)");
-    } else {
-        refuse_if_set(app, "--alpha-b",
-                      "with --resistivity-switch " + m.resistivity_switch +
-                          " (--alpha-b is the constant switch's value)");
-        if (m.alpha_b_min > m.alpha_b_max)
-            throw std::invalid_argument("--alpha-b-min (" + short_number(m.alpha_b_min) +
-                                        ") must not exceed --alpha-b-max (" +
-                                        short_number(m.alpha_b_max) + ")");
-    }
+    check_switch(app, {"--resistivity-switch", m.resistivity_switch, "--alpha-b", "--alpha-b-min",
+                       "--alpha-b-max", "pm05 and tp13", "", m.alpha_b_min, m.alpha_b_max, ""});
     if (m.no_cleaning)
         for (const char* f : {"--sigma", "--clean-factor"})
             refuse_if_set(app, f, "with --no-cleaning (it sets the divergence cleaning)");
