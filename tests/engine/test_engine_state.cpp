@@ -61,6 +61,15 @@ std::unique_ptr<engine::Simulation<3>> make(std::uint64_t seed) {
         scene(), initial(), std::vector<physics::Effect<3>>{random_kick(seed)});
 }
 
+// A fresh run of `steps` steps (from t = 0).
+std::unique_ptr<engine::Simulation<3>> run_from_start(std::uint64_t seed, int steps) {
+    auto sim = make(seed);
+    sim->initialise();
+    for (int s = 0; s < steps; ++s)
+        sim->step(1.0);
+    return sim;
+}
+
 void expect_same_store(const engine::Particles<3>& a, const engine::Particles<3>& b) {
     ASSERT_EQ(a.allocated().size(), b.allocated().size());
     ASSERT_EQ(a.ids(), b.ids());
@@ -72,15 +81,8 @@ void expect_same_store(const engine::Particles<3>& a, const engine::Particles<3>
 }
 
 TEST(EngineState, RestoredRunContinuesBitwise) {
-    auto straight = make(42);
-    straight->initialise();
-    for (int s = 0; s < 12; ++s)
-        straight->step(1.0);
-
-    auto first = make(42);
-    first->initialise();
-    for (int s = 0; s < 6; ++s)
-        first->step(1.0);
+    const auto straight = run_from_start(42, 12);
+    auto first = run_from_start(42, 6);
     const engine::EngineState saved = first->save_state();
     first.reset(); // nothing of the first run survives but its saved state
 
@@ -103,15 +105,8 @@ TEST(EngineState, RestoredRunContinuesBitwise) {
 TEST(EngineState, WithoutTheEffectStateTheRunsPart) {
     // The check above can fail: restoring every field but not the generator
     // gives another kick sequence and another state.
-    auto straight = make(42);
-    straight->initialise();
-    for (int s = 0; s < 8; ++s)
-        straight->step(1.0);
-    auto first = make(42);
-    first->initialise();
-    for (int s = 0; s < 4; ++s)
-        first->step(1.0);
-    auto saved = first->save_state();
+    const auto straight = run_from_start(42, 8);
+    auto saved = run_from_start(42, 4)->save_state();
     saved.effects = {{"random kick.generator", {std::bit_cast<double>(std::uint64_t{7})}}};
     auto second = make(42);
     second->restore_state(saved);
@@ -123,10 +118,7 @@ TEST(EngineState, WithoutTheEffectStateTheRunsPart) {
 }
 
 TEST(EngineState, MismatchedStateIsRefusedNamingWhat) {
-    auto sim = make(1);
-    sim->initialise();
-    sim->step(1.0);
-    const auto saved = sim->save_state();
+    const auto saved = run_from_start(1, 1)->save_state();
 
     auto fewer = std::make_unique<engine::Simulation<3>>(
         scene(), testing_support::cubic_lattice(6, 1.0, 1.2),
