@@ -455,7 +455,7 @@ void Run<Dim>::open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t
 
 template <int Dim>
 void Run<Dim>::log_row(const engine::Simulation<Dim>& sim) {
-    column_times_.push_back(sim.time());
+    if (!columns_.empty()) column_times_.push_back(sim.time()); // only apps with columns need it
     for (auto& c : columns_)
         c.values.push_back(c.value(sim));
     if (!energy_) return;
