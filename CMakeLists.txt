@@ -79,6 +79,7 @@ spmhd_app(sph-ryu-jones spmhd_ryu_jones apps/ryu_jones/ryu_jones.cpp)
 spmhd_app(sph-alfven-wave spmhd_alfven apps/alfven_wave/alfven_wave.cpp)
 spmhd_app(sph-orszag-tang spmhd_orszag_tang apps/orszag_tang/orszag_tang.cpp)
 spmhd_app(sph-kelvin-helmholtz spmhd_kelvin_helmholtz apps/kelvin_helmholtz/kelvin_helmholtz.cpp)
+spmhd_app(sph-turbulence spmhd_turbulence apps/turbulence/turbulence.cpp)
 # Any problem from an initial-conditions file (a snapshot of any app is one).
 spmhd_app(sph-run spmhd_run apps/run/initial_conditions.cpp)
 

@@ -13,6 +13,7 @@
 #include "engine/neighbours.hpp"
 #include "physics/effects/body_force.hpp"
 #include "physics/effects/conduction.hpp"
+#include "physics/effects/driving.hpp"
 #include "physics/effects/hydro.hpp"
 #include "physics/effects/mhd.hpp"
 #include "physics/effects/viscosity.hpp"
@@ -45,6 +46,7 @@ using physics::ResistivitySwitch;
 using physics::ResistivityTP13;
 
 using physics::BodyForce;
+using physics::ForcingConfig;
 
 struct NumericsConfig {
     physics::AnyKernel kernel = physics::CubicSpline{};
@@ -65,6 +67,7 @@ struct Scene {
     std::optional<ConductivitySwitch> conductivity; // off unless asked for
     std::optional<MhdConfig> mhd;                   // hydro unless asked for
     std::optional<BodyForce> body_force;            // none unless asked for
+    std::optional<ForcingConfig> driving;           // turbulence driving (3D periodic cube)
     NumericsConfig numerics;
 
     bool adiabatic() const { return std::holds_alternative<Adiabatic>(eos); }

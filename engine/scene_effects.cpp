@@ -1,5 +1,6 @@
 #include "engine/scene_effects.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -40,6 +41,17 @@ std::vector<physics::Effect<Dim>> effects_of(const Scene<Dim>& scene) {
                                             " is non-zero but this scene has " +
                                             std::to_string(components) + " velocity components");
         e.push_back(physics::body_force<Dim>(*g));
+    }
+    if (const auto& drive = scene.driving) {
+        for (int d = 0; d < Dim; ++d)
+            if (!scene.box.periodic[d] ||
+                std::abs(scene.box.length(d) - drive->box_length) > 1e-12 * drive->box_length)
+                throw std::invalid_argument("turbulence driving needs a periodic cube of side " +
+                                            std::to_string(drive->box_length) + "; axis " +
+                                            std::to_string(d) + " is " +
+                                            (scene.box.periodic[d] ? "" : "not periodic, ") +
+                                            "of length " + std::to_string(scene.box.length(d)));
+        e.push_back(physics::turbulence_driving<Dim>(*drive, scene.box.lo));
     }
     return e;
 }

@@ -74,7 +74,7 @@ Simulation<Dim>::Simulation(Scene<Dim> scene, Particles<Dim> initial,
                   resolved_block_size(scene_.numerics, p_.size())),
       integrator_(effects_), reducer_(effects_, &columns_),
       plan_(effects_,
-            StepState<Dim>{p_, columns_, neighbours_, integrator_, reducer_, dt_,
+            StepState<Dim>{p_, columns_, neighbours_, integrator_, reducer_, dt_, time_,
                            scene_.numerics.kernel, physics::PeriodicWrap<Dim>(scene_.box.periods()),
                            hfact_, scene_.numerics.h_tolerance}) {
     allocate();
@@ -138,6 +138,7 @@ void Simulation<Dim>::record_timings() {
 
 template <int Dim>
 void Simulation<Dim>::run_graph() {
+    plan_.prepare(); // idempotent: a rerun of the step finds the same state
     for (int attempt = 0;; ++attempt) {
         const auto t0 = std::chrono::steady_clock::now();
         graph_.run(schedule_);

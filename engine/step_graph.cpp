@@ -41,6 +41,7 @@ void StepGraph::derive_edges(const BlockHalos& halos) {
             const bool halo =
                 S.reads_halo.intersects(T.writes) || S.writes.intersects(T.reads_halo);
             if (T.global) { // everything after a reduction waits for it
+                if (!T.holds_back_all && !own && !halo) continue;
                 for (std::uint32_t b = 0; b < nodes_of(s); ++b)
                     edges_.push_back({t, 0, s, b});
                 continue;

@@ -18,7 +18,8 @@
 //   S writes what T reads in its halo (WAR)   -> T(c) -> S(b)
 //   S writes what T reads or writes (own)     -> T(b) -> S(b)
 // A global stage conflicts through every block: all T(c) -> G, and G -> S(b)
-// for every later stage S.
+// for every later stage S (or, without holds_back_all, every later stage S
+// that conflicts with it).
 #pragma once
 
 #include "engine/fields.hpp"
@@ -40,8 +41,11 @@ struct Stage {
     FieldSet writes;
     std::function<void(std::size_t block)> run;
     // A global stage (a mid-step reduction) is one node, run(0), that waits
-    // for every conflicting node before it and holds back every node after it.
+    // for every conflicting node before it and holds back every node after it
+    // (its hooks may leave results outside the particle store) unless
+    // `holds_back_all` is false: then only the later nodes that conflict with it.
     bool global = false;
+    bool holds_back_all = true;
 };
 
 // halo[b]: sorted blocks holding neighbours of block b's particles, b included.

@@ -45,13 +45,15 @@ physics::BlockContext<Dim> StepPlan<Dim>::context(std::size_t b) const {
     ctx.offset = lists.offset.data();
     ctx.index = lists.index.data();
     ctx.dt = s_.dt;
+    ctx.time = s_.time + s_.dt;
     ctx.wrap = s_.wrap;
     return ctx;
 }
 
 template <int Dim>
 Stage StepPlan<Dim>::make_stage(std::string name, const std::vector<Participant>& who,
-                                std::function<void(std::size_t)> body, bool global) {
+                                std::function<void(std::size_t)> body, bool global,
+                                bool holds_back_all) {
     Access all;
     for (const auto& p : who)
         all |= p.access;
@@ -67,7 +69,8 @@ Stage StepPlan<Dim>::make_stage(std::string name, const std::vector<Participant>
         const auto bad = first_non_finite(s_.particles, writes, active);
         failure_[index][b] = {bad.particle, bad.field};
     };
-    return {std::move(name), all.own, all.halo, all.writes, std::move(checked), global};
+    return {std::move(name),    all.own, all.halo,      all.writes,
+            std::move(checked), global,  holds_back_all};
 }
 
 template <int Dim>
@@ -91,6 +94,31 @@ std::vector<Stage> StepPlan<Dim>::stages() {
         return out;
     };
     std::vector<engine::Stage> st;
+    // Forces that need only positions and time (driving): first in the list
+    // but sharing no field with the density solve, so they run beside it.
+    {
+        std::vector<Participant> who;
+        auto hooks = hooks_at(Stage::external, who);
+        if (!hooks.empty())
+            st.push_back(make_stage("external", who, [this, hooks](std::size_t b) {
+                const auto ctx = context(b);
+                for (const auto& [run, v] : hooks)
+                    run(ctx, v);
+            }));
+    }
+    {
+        std::vector<Participant> who;
+        auto hooks = hooks_at(Stage::external_reduce, who);
+        if (!hooks.empty())
+            st.push_back(make_stage(
+                "external reduce", who,
+                [this, hooks](std::size_t) {
+                    const auto ctx = context(active_.size()); // every particle
+                    for (const auto& [run, v] : hooks)
+                        run(ctx, v);
+                },
+                true, false)); // its results are in declared fields: no barrier
+    }
     std::visit(
         [&](auto kernel) {
             using K = decltype(kernel);
@@ -238,6 +266,15 @@ bool StepPlan<Dim>::start() {
                 h.run(context(active_.size()),
                       FieldView(&s_.columns, h.access, e.name + " (start)"));
     return true;
+}
+
+template <int Dim>
+void StepPlan<Dim>::prepare() {
+    for (const auto& e : effects_)
+        for (const auto& h : e.hooks)
+            if (h.stage == physics::Stage::prepare)
+                h.run(context(active_.size()),
+                      FieldView(&s_.columns, h.access, e.name + " (prepare)"));
 }
 
 template <int Dim>

@@ -31,6 +31,7 @@ struct StepState {
     const Integrator<Dim>& integrator;
     DiagnosticReducer<Dim>& diagnostics;
     const double& dt;
+    const double& time; // at the start of the step being taken
     physics::AnyKernel kernel;
     physics::PeriodicWrap<Dim> wrap;
     double hfact, h_tolerance;
@@ -52,6 +53,8 @@ public:
     // The density solve on every block, then the effects' start hooks (B/rho
     // from the initial B); false when some h outgrew the lists.
     bool start();
+    // The effects' prepare hooks (serially, once per step before the graph).
+    void prepare();
     // Per-block active particles (today: all of the block).
     void set_blocks(std::size_t blocks, std::size_t block_size, std::size_t n);
 
@@ -70,7 +73,8 @@ public:
 private:
     physics::BlockContext<Dim> context(std::size_t b) const;
     Stage make_stage(std::string name, const std::vector<Participant>& who,
-                     std::function<void(std::size_t)> body, bool global = false);
+                     std::function<void(std::size_t)> body, bool global = false,
+                     bool holds_back_all = true);
 
     const std::vector<physics::Effect<Dim>>& effects_;
     StepState<Dim> s_;

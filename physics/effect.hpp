@@ -34,18 +34,23 @@ namespace physics {
 
 // The shared stages of a step, in graph order (DESIGN section 3).
 enum class Stage : int {
-    density,   // after the density and grad-h solve: equation of state, B from B/rho
-    gradients, // one neighbour walk that sums every gradient an effect asks for
-    switches,  // per-particle switch updates
-    forces,    // own-particle terms after the shared force walk
-    reduce,    // global reductions between forces and the kick (one node, block order)
-    integrate, // before the closing kick
-    start,     // once, after the first density solve and before the first step
+    prepare,         // once per step, serially, before the graph: effect state (a driving pattern)
+    external,        // per block, needing only positions and time: runs beside the density solve
+    external_reduce, // global (one node, particle order) after `external`; its results must
+                     // be in the fields it declares (later nodes wait only when they conflict)
+    density,         // after the density and grad-h solve: equation of state, B from B/rho
+    gradients,       // one neighbour walk that sums every gradient an effect asks for
+    switches,        // per-particle switch updates
+    forces,          // own-particle terms after the shared force walk
+    reduce,          // global reductions between forces and the kick (one node, block order)
+    integrate,       // before the closing kick
+    start,           // once, after the first density solve and before the first step
     count
 };
 constexpr const char* stage_name(Stage s) {
-    constexpr const char* names[] = {"density", "gradients", "switches", "forces",
-                                     "reduce",  "integrate", "start"};
+    constexpr const char* names[] = {"prepare",   "external", "external reduce", "density",
+                                     "gradients", "switches", "forces",          "reduce",
+                                     "integrate", "start"};
     return names[static_cast<int>(s)];
 }
 
@@ -120,7 +125,8 @@ struct BlockContext {
     std::span<const std::uint32_t> active; // particles of the block to update
     const std::uint64_t* offset = nullptr; // CSR neighbour lists (sorted, self excluded)
     const std::uint32_t* index = nullptr;
-    double dt = 0; // the step being taken
+    double dt = 0;   // the step being taken
+    double time = 0; // the time the stage's values are for: the end of the step
     PeriodicWrap<Dim> wrap;
     std::span<const std::uint32_t> neighbours(std::size_t i) const {
         return {index + offset[i], index + offset[i + 1]};

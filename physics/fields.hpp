@@ -58,6 +58,7 @@ enum class Field : int {
     shear2, // S:S of the trace-free symmetric velocity gradient
     grad_u_norm,
     laplacian_u,
+    drive_acceleration, // turbulence driving at the predicted positions, mean removed
     count
 };
 
@@ -112,6 +113,7 @@ inline constexpr std::array<FieldInfo, static_cast<std::size_t>(Field::count)> f
     {"shear2", Shape::scalar},
     {"grad_u_norm", Shape::scalar},
     {"laplacian_u", Shape::scalar},
+    {"drive_acceleration", Shape::velocity},
 }};
 
 constexpr std::string_view field_name(Field f) {

@@ -1,7 +1,7 @@
 spmhd_test(test_apps test_sod.cpp test_brio_wu.cpp test_orszag_tang.cpp test_alfven_wave.cpp test_ryu_jones.cpp
-           test_kelvin_helmholtz.cpp test_config_check.cpp)
+           test_kelvin_helmholtz.cpp test_config_check.cpp test_turbulence.cpp)
 target_link_libraries(test_apps PRIVATE spmhd_brio_wu spmhd_orszag_tang spmhd_alfven spmhd_ryu_jones
-                      spmhd_kelvin_helmholtz)
+                      spmhd_kelvin_helmholtz spmhd_turbulence)
 
 add_test(NAME sph_sod_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:sph-sod>
@@ -21,7 +21,8 @@ set_tests_properties(sph_brio_wu_cli PROPERTIES TIMEOUT 300)
 
 # Bad input in every app exits 2 with a message naming the flag, key or file
 # (tests/apps/test_bad_input.sh); one test per app so that ctest -j runs them together.
-foreach(app sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz)
+foreach(app sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz
+            sph-turbulence)
   add_test(NAME bad_input_${app}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    ${CMAKE_CURRENT_BINARY_DIR}/bad-input-${app} ${app})
@@ -59,3 +60,11 @@ add_test(NAME restart_bitwise
                  ${PROJECT_SOURCE_DIR}/scripts/compare_checkpoints.py
                  ${CMAKE_CURRENT_BINARY_DIR}/restart)
 set_tests_properties(restart_bitwise PROPERTIES TIMEOUT 600)
+
+# sph-turbulence's plots: scripts/plot_turbulence.py's SPH projection conserves
+# mass and renders a lattice flat and a sinusoidal B_x with the kernel's known
+# smoothing, and the script run on a synthetic run folder writes its PNGs and
+# recovers a log-normal density PDF's width. Exits 77 without numpy or h5py.
+add_test(NAME plot_turbulence
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_turbulence.py)
+set_tests_properties(plot_turbulence PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)

@@ -43,7 +43,7 @@ expect_ok() { # expect_ok APP args...: exit 0
   [ $rc -eq 0 ] || fail "$app $*: exit $rc, want 0: $out"
 }
 
-apps="sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz"
+apps="sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz sph-turbulence"
 mhd_apps="sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang"
 
 for app in $apps; do
@@ -80,16 +80,18 @@ for app in $apps; do
   expect_error $app "--dt-out 1e-300;;snapshots;;--max-snapshots 1000" --dt-out 1e-300
   expect_error $app "--dt-out 0.0001;;--max-snapshots 1000" --t-end 1 --dt-out 1e-4
   # Flags the chosen switch ignores, and min above max.
-  expect_error $app "--alpha-min 0.2;;--viscosity-switch const" --alpha-min 0.2
-  expect_error $app "--alpha-max 0.5;;--viscosity-switch const" --alpha-max 0.5
+  expect_error $app "--alpha-min 0.2;;--viscosity-switch const" --viscosity-switch const --alpha-min 0.2
+  expect_error $app "--alpha-max 0.5;;--viscosity-switch const" --viscosity-switch const --alpha-max 0.5
   expect_error $app "--alpha 0.5;;--viscosity-switch mm97" --viscosity-switch mm97 --alpha 0.5
   expect_error $app "--alpha-min (0.6) must not exceed --alpha-max (0.5)" --viscosity-switch cd10 --alpha-min 0.6 --alpha-max 0.5
   expect_error $app "--alpha-min (0.1, the default of mm97) must not exceed --alpha-max (0.05)" --viscosity-switch mm97 --alpha-max 0.05
-  expect_error $app "--alpha-u-min 0.2;;--conductivity-switch const" --alpha-u-min 0.2
-  expect_error $app "--alpha-u-max 0.5;;--conductivity-switch const" --alpha-u-max 0.5
-  expect_error $app "--alpha-u 0.5;;--conductivity-switch price08" --conductivity-switch price08 --alpha-u 0.5
-  expect_error $app "--alpha-u-min (0.6) must not exceed --alpha-u-max (0.5)" --conductivity-switch tp --alpha-u-min 0.6 --alpha-u-max 0.5
-  expect_error $app "--decay-sigma 0.2;;--viscosity-switch const" --decay-sigma 0.2
+  if [ $app != sph-turbulence ]; then # isothermal: every conductivity flag is refused (below)
+    expect_error $app "--alpha-u-min 0.2;;--conductivity-switch const" --alpha-u-min 0.2
+    expect_error $app "--alpha-u-max 0.5;;--conductivity-switch const" --alpha-u-max 0.5
+    expect_error $app "--alpha-u 0.5;;--conductivity-switch price08" --conductivity-switch price08 --alpha-u 0.5
+    expect_error $app "--alpha-u-min (0.6) must not exceed --alpha-u-max (0.5)" --conductivity-switch tp --alpha-u-min 0.6 --alpha-u-max 0.5
+  fi
+  expect_error $app "--decay-sigma 0.2;;--viscosity-switch const" --viscosity-switch const --decay-sigma 0.2
 
   # Config files.
   cfg="$work/$app.toml"
@@ -119,7 +121,7 @@ for app in $apps; do
   expect_error $app "--t-end: soon is not a number" --config "$cfg"
   printf 't-end = nan\n' > "$cfg"
   expect_error $app "--t-end: nan is not a finite number" --config "$cfg"
-  printf 'alpha-min = 0.2\n' > "$cfg"
+  printf 'viscosity-switch = "const"\nalpha-min = 0.2\n' > "$cfg"
   expect_error $app "--alpha-min 0.2;;--viscosity-switch const" --config "$cfg"
   printf 'quiet\n' > "$cfg"
   expect_error $app "$cfg:1;;'quiet' has no value" --config "$cfg"
@@ -185,6 +187,22 @@ expect_error sph-kelvin-helmholtz "--alpha-b 0.5;;--resistivity-switch tp13" --m
 printf 'bx = 0.3\n' > "$work/kh.toml"
 expect_error sph-kelvin-helmholtz "--bx 0.3;;--mhd" --config "$work/kh.toml"
 expect_ok sph-kelvin-helmholtz --mhd --bx 0.3 --describe --out "$work/kh-mhd"
+# sph-turbulence: isothermal (no conductivity), hydro refuses the field flags,
+# and the driving's own ranges.
+expect_error sph-turbulence "--n 100000;;memory" --n 100000
+expect_error sph-turbulence "--n: 4 is too small" --n 4
+expect_error sph-turbulence "--conductivity-switch tp;;isothermal" --conductivity-switch tp
+expect_error sph-turbulence "--alpha-u 1;;isothermal" --alpha-u 1
+expect_error sph-turbulence "--alpha-u-max 0.5;;isothermal" --alpha-u-max 0.5
+expect_error sph-turbulence "--b0 0.1;;--mhd off" --mhd off --b0 0.1
+expect_error sph-turbulence "--resistivity-switch pm05;;--mhd off" --mhd off --resistivity-switch pm05
+expect_error sph-turbulence "--mhd: maybe not in {on,off}" --mhd maybe
+expect_error sph-turbulence "--mach: 0 is not in [0.1, 100]" --mach 0
+expect_error sph-turbulence "--solenoidal-weight: 2 is not in [0, 1]" --solenoidal-weight 2
+expect_error sph-turbulence "--drive-rms;;not a finite number" --drive-rms nan
+expect_error sph-turbulence "--drive-update: 0 is not in [0.0001, 1]" --drive-update 0
+expect_error sph-turbulence "--drive-seed: -1 is not in [0," --drive-seed -1
+expect_ok sph-turbulence --n 8 --mhd off --describe --out "$work/turb-hydro"
 
 echo "test_bad_input: $cases cases, $failures failures"
 [ $failures -eq 0 ]

@@ -45,8 +45,10 @@ for s in (sa, sb):
     s["parameters"].pop("out")
 assert sa["parameters"] == sb["parameters"], "summary parameters"
 # What was recorded is what ran: t-end is the time the run reached.
-assert abs(float(sa["parameters"]["t-end"]) - sa["t_end"]) <= 1e-12 * sa["t_end"], \
-    (sa["parameters"]["t-end"], sa["t_end"])
+# (sph-turbulence counts --t-end in turnover times and records the turnover time.)
+unit = sa["diagnostics"].get("turnover_time", 1.0)
+assert abs(float(sa["parameters"]["t-end"]) * unit - sa["t_end"]) <= 1e-12 * sa["t_end"], \
+    (sa["parameters"]["t-end"], unit, sa["t_end"])
 # (CLI11 writes a default array as "[0,0,0]" and a given one as [0, 0, 0].)
 ca, cb = ([l.replace('"', "").replace(" ", "") for l in open(f"{d}/config.toml")
            if not l.startswith("out=")] for d in (a, b))
@@ -63,6 +65,8 @@ replay alfven-wave sph-alfven-wave --n 16 --periods 0.04 --dt-out 0.02
 replay orszag-tang sph-orszag-tang --n 16 --t-end 0.02 --dt-out 0.01
 replay kelvin-helmholtz sph-kelvin-helmholtz --n 16 --t-end 0.02 --dt-out 0.01
 replay kelvin-helmholtz-mhd sph-kelvin-helmholtz --n 16 --t-end 0.02 --dt-out 0.01 --mhd --bx 0.2
+replay turbulence sph-turbulence --n 8 --t-end 0.1 --dt-out 0.05
+replay turbulence-hydro sph-turbulence --n 8 --t-end 0.1 --dt-out 0.05 --mhd off
 
 # The Ryu-Jones case times are recorded, not the generic defaults.
 grep -qx 't-end=0.03' "$work/ryu-jones-1/config.toml" && grep -qx 'dt-out=0.0075' "$work/ryu-jones-1/config.toml" \

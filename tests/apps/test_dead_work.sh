@@ -31,5 +31,10 @@ for app in sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang; do
 done
 check sph-kelvin-helmholtz --n 16 --mhd --bx 0.1
 check sph-kelvin-helmholtz --n 16 --mhd --bx 0.1 --resistivity-switch pm05 --no-cleaning
+check sph-turbulence --n 8
+check sph-turbulence --n 8 --mhd off
+for v in const mm97 cd10 tp; do check sph-turbulence --n 8 --viscosity-switch "$v"; done
+for r in const pm05 tp13; do check sph-turbulence --n 8 --resistivity-switch "$r"; done
+check sph-turbulence --n 8 --no-cleaning
 echo "test_dead_work: $runs scenes audited, $failures with dead work"
 [ $failures -eq 0 ]

@@ -26,6 +26,8 @@ cases=(
   "orszag-tang|sph-orszag-tang|--n 24"
   "kelvin-helmholtz|sph-kelvin-helmholtz|--n 24 --viscosity-switch tp --conductivity-switch price08"
   "kh-mhd|sph-kelvin-helmholtz|--n 24 --mhd --bx 0.1"
+  "turbulence|sph-turbulence|--n 10"
+  "turbulence-hydro|sph-turbulence|--n 8 --mhd off --viscosity-switch mm97 --drive-update 0.01"
 )
 for c in "${cases[@]}"; do
   IFS='|' read -r name app flags <<< "$c"

@@ -1,1 +1,1 @@
-spmhd_test(test_physics test_kernels.cpp test_riemann.cpp test_switch_odes.cpp)
+spmhd_test(test_physics test_kernels.cpp test_riemann.cpp test_switch_odes.cpp test_forcing.cpp)

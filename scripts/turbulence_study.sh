@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The dynamo study (issue 11): Mach 10 driven turbulence with a 1e-10 seed
+# field, one run per resistivity switch (const alpha_B = 1, pm05, tp13), then
+# the column-integrated B_x maps at 2 T side by side and a table of Mach
+# number, growth rate, div B error and cost. Runs resume from their
+# checkpoints: rerun with a larger --t-end to extend them.
+#
+#   scripts/turbulence_study.sh --n 32 --t-end 10 --threads 2 --out out/turbulence-study
+set -euo pipefail
+n=32; t_end=10; threads=0; out=out/turbulence-study; switches="const pm05 tp13"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --n) n="$2"; shift 2;;
+    --t-end) t_end="$2"; shift 2;;
+    --threads) threads="$2"; shift 2;;
+    --out) out="$2"; shift 2;;
+    --switches) switches="$2"; shift 2;;
+    -h|--help) sed -n 2,8p "$0"; exit 0;;
+    *) echo "turbulence_study.sh: unknown option $1 (see --help)" >&2; exit 2;;
+  esac
+done
+root="$(cd "$(dirname "$0")/.." && pwd)"
+bin="$root/build/bin/sph-turbulence"
+py=/usr/bin/python3
+dirs=()
+for sw in $switches; do
+  d="$out/n$n-$sw"; dirs+=("$d")
+  flags=(--n "$n" --resistivity-switch "$sw" --threads "$threads")
+  [ "$sw" = const ] && flags+=(--alpha-b 1)
+  if [ -f "$d/checkpoint.hdf5" ]; then
+    echo "== $sw: continuing $d to $t_end T"
+    "$bin" --restart "$d/checkpoint.hdf5" --t-end "$t_end" --threads "$threads"
+  else
+    echo "== $sw: new run in $d to $t_end T"
+    "$bin" "${flags[@]}" --t-end "$t_end" --out "$d"
+  fi
+done
+turnover=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['diagnostics']['turnover_time'])" "${dirs[0]}/summary.json")
+maps="$out/turbulence_bx_maps_n$n.png"
+"$py" "$root/scripts/plot_turbulence.py" --compare "${dirs[@]}" --labels $switches \
+  --time "$("$py" -c "print(2 * $turnover)")" --output "$maps"
+"$py" "$root/scripts/turbulence_table.py" "${dirs[@]}" | tee "$out/turbulence_table_n$n.md"
+echo "maps: $maps"

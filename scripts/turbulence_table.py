@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""A markdown table of sph-turbulence runs: rms Mach number, E_mag/E_kin growth
+rate and final value, mean h|div B|/|B| and cost per turnover time.
+
+usage: turbulence_table.py RUN_DIR [RUN_DIR ...]
+"""
+import json
+import sys
+
+import numpy as np
+
+
+def row(folder):
+    s = json.load(open(f"{folder}/summary.json"))
+    d, p = s["diagnostics"], s["parameters"]
+    e = np.genfromtxt(f"{folder}/energy.csv", delimiter=",", names=True)
+    T = d["turnover_time"]
+    t = e["time"] / T
+    late = t >= 2
+    mhd = "magnetic" in e.dtype.names
+    growth = d.get("growth_rate_per_T")
+    cells = [
+        p.get("resistivity-switch", "-") if mhd else "hydro",
+        p["n"] + "^3",
+        f"{t[-1]:.3g}",
+        f"{e['mach_rms'][late].mean():.3g}" if late.any() else f"{e['mach_rms'][-1]:.3g}",
+        "-" if growth is None or not mhd else f"{growth:.3g}",
+        f"{e['emag_over_ekin'][-1]:.3g}" if mhd else "-",
+        f"{e['divb_error_mean'][late].mean():.3g}" if mhd and late.any() else "-",
+        f"{e['divb_error_mean'].max():.3g}" if mhd else "-",
+        f"{e['alpha_b_mean'][late].mean():.3g}" if mhd and late.any() else "-",
+        f"{e['density_max'].max():.3g}",
+        f"{s['wall_seconds'] / t[-1]:.4g}",
+        f"{len(t) / t[-1]:.4g}",
+        str(s.get("threads", "-")),
+    ]
+    return "| " + " | ".join(cells) + " |"
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    print("| switch | n | t / T | rms Mach (t >= 2T) | E_mag/E_kin growth per T | E_mag/E_kin final "
+          "| mean h|div B|/|B| (t >= 2T) | its max | mean alpha_B (t >= 2T) | max rho "
+          "| wall s per T | steps per T | threads |")
+    print("|---" * 13 + "|")
+    for folder in sys.argv[1:]:
+        print(row(folder))
+
+
+if __name__ == "__main__":
+    main()
