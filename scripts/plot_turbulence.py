@@ -415,7 +415,13 @@ def density_pdf_stats(folder, turnover):
         late = data["time"] >= 2 * turnover * (1 - 1e-9)
         mach = float(np.mean(data["mach_rms"][late] if late.any() else data["mach_rms"][-1:]))
     b = float(np.sqrt(np.expm1(sigma_s**2)) / mach) if mach else None
+    # SPH volumes m/rho need not tile the box: with strong contrasts the kernel
+    # smooths sheet mass into the voids beside them, so sum m/rho < V (0.73 V
+    # at 16^3, 2 T) and <s>_V sits above -sigma^2/2. sigma_s is the same in
+    # the mass and volume weightings of a log-normal, so it is the robust number.
+    volume = float(np.prod(read_snapshot(window[-1][1])["BoxSize"]))
     stats = {"sigma_s": sigma_s, "mean_s": mean_s, "mach_rms": mach, "b": b,
+             "sph_volume_over_box": float(w.sum()) / (len(window) * volume),
              "snapshots": [os.path.basename(p) for _, p in window]}
     return stats, s, w, window
 
@@ -440,7 +446,8 @@ def plot_density_pdf(folder, title, turnover):
     ax.set_ylim(max(pdf[pdf > 0].min() * 0.5, 1e-5), pdf.max() * 3)
     ax.set_xlabel(r"$s = \ln(\rho / \rho_0)$")
     ax.set_ylabel(r"volume-weighted PDF $p_V(s)$")
-    lines = [rf"$\sigma_s$ = {sigma:.3f}, $\langle s\rangle$ = {mu:.3f}"]
+    lines = [rf"$\sigma_s$ = {sigma:.3f}, $\langle s\rangle$ = {mu:.3f}",
+             rf"$\sum m/\rho$ = {stats['sph_volume_over_box']:.2f} V"]
     if stats["b"] is not None:
         lines.append(rf"$\mathcal{{M}}_{{\rm rms}}$ = {stats['mach_rms']:.2f}, "
                      rf"$b$ = {stats['b']:.3f}")

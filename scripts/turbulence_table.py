@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """A markdown table of sph-turbulence runs: rms Mach number, E_mag/E_kin growth
-rate and final value, mean h|div B|/|B| and cost per turnover time.
+rate and final value, mean h|div B|/|B| and cost per turnover time (of the
+last leg when the run was restarted, at that leg's thread count).
 
 usage: turbulence_table.py RUN_DIR [RUN_DIR ...]
 """
@@ -30,7 +31,8 @@ def row(folder):
         f"{e['divb_error_mean'].max():.3g}" if mhd else "-",
         f"{e['alpha_b_mean'][late].mean():.3g}" if mhd and late.any() else "-",
         f"{e['density_max'].max():.3g}",
-        f"{s['wall_seconds'] / t[-1]:.4g}",
+        # this process's segment only: a restarted run's summary times its last leg
+        f"{s['wall_seconds'] / (t[-1] - s.get('restarted_from', {}).get('time', 0.0) / T):.4g}",
         f"{len(t) / t[-1]:.4g}",
         str(s.get("threads", "-")),
     ]
@@ -41,7 +43,7 @@ def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     print("| switch | n | t / T | rms Mach (t >= 2T) | E_mag/E_kin growth per T | E_mag/E_kin final "
-          "| mean h|div B|/|B| (t >= 2T) | its max | mean alpha_B (t >= 2T) | max rho "
+          "| mean h\\|div B\\|/\\|B\\| (t >= 2T) | its max | mean alpha_B (t >= 2T) | max rho "
           "| wall s per T | steps per T | threads |")
     print("|---" * 13 + "|")
     for folder in sys.argv[1:]:

@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
                              "particles per side of the unit box (n^3 on a cubic lattice)");
     app.get_option("--t-end")->description("end time in turnover times T = L / (2 M c_s)");
     app.get_option("--dt-out")->description("time between snapshots in turnover times T");
+    app.get_option("--checkpoint-dt")
+        ->description("turnover times T between checkpoints (besides --checkpoint-every); 0: off");
     apps::MhdOptions mopt;
     mopt.clean_factor = turb::default_clean_factor;
     apps::add_mhd_options(app, mopt);
@@ -100,6 +102,7 @@ int main(int argc, char** argv) {
         apps::CommonOptions o = opt; // the run loop counts in code time
         o.t_end = opt.t_end * T;
         o.dt_out = std::min(opt.dt_out, opt.t_end) * T;
+        o.checkpoint_dt = opt.checkpoint_dt * T;
 
         engine::Scene<3> scene;
         scene.box = turb::box();

@@ -53,6 +53,24 @@ TEST(TurbulenceSetup, TurnoverTimeAndLattice) {
     EXPECT_THROW(turb::make_lattice(4, 1.2, std::nullopt), std::invalid_argument);
 }
 
+// The growth fit recovers a known exponential, stops where the ratio passes
+// the saturation level, and refuses too few samples.
+TEST(TurbulenceSetup, GrowthFitRecoversAKnownRate) {
+    std::vector<std::pair<double, double>> ratio;
+    for (int k = 0; k <= 200; ++k) {
+        const double t = 0.05 * k * T; // 0..10 T
+        ratio.emplace_back(t, std::min(1e-10 * std::exp(1.7 * t / T), 0.02));
+    }
+    const auto fit = turb::fit_growth(ratio, T, 2.0, 1e-3);
+    ASSERT_TRUE(fit.has_value());
+    EXPECT_NEAR(fit->rate, 1.7, 1e-9);
+    EXPECT_NEAR(fit->log_amplitude, std::log(1e-10), 1e-8);
+    EXPECT_NEAR(fit->t_start, 2.0, 1e-12);
+    // ln(1e-3 / 1e-10) / 1.7 = 9.48 T: the first sample above 1e-3 ends the fit.
+    EXPECT_NEAR(fit->t_end, 9.5, 1e-9);
+    EXPECT_FALSE(turb::fit_growth({{0.0, 1e-10}, {T, 2e-10}}, T, 0.0, 1e-3).has_value());
+}
+
 // A hydro scene carries no magnetic array and runs no magnetic effect.
 TEST(TurbulenceSetup, HydroSceneHasNoMagneticFields) {
     auto sim = make_run(8, std::nullopt);
