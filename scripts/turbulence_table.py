@@ -11,6 +11,24 @@ import sys
 import numpy as np
 
 
+def growth_rate(t, ratio, t_start=2.0, saturation=1e-3):
+    """ln(E_mag/E_kin) against t/T by least squares from t_start to the first
+    sample above min(saturation, peak / 10): the rule of sph-turbulence's
+    summary.json (apps/turbulence/turbulence.cpp, fit_growth), recomputed here
+    so that runs made before a change of the rule read the same."""
+    late = (t >= t_start) & (ratio > 0)
+    if late.sum() < 3:
+        return None
+    level = min(saturation, 0.1 * ratio[late].max())
+    above = np.nonzero(late & (ratio > level))[0]
+    end = above[0] + 1 if len(above) else len(t)
+    use = late.copy()
+    use[end:] = False
+    if use.sum() < 3:
+        return None
+    return np.polyfit(t[use], np.log(ratio[use]), 1)[0]
+
+
 def row(folder):
     s = json.load(open(f"{folder}/summary.json"))
     d, p = s["diagnostics"], s["parameters"]
@@ -19,7 +37,7 @@ def row(folder):
     t = e["time"] / T
     late = t >= 2
     mhd = "magnetic" in e.dtype.names
-    growth = d.get("growth_rate_per_T")
+    growth = growth_rate(t, e["emag_over_ekin"]) if mhd else None
     cells = [
         p.get("resistivity-switch", "-") if mhd else "hydro",
         p["n"] + "^3",

@@ -114,6 +114,12 @@ double mean_alpha_b_in_densest(const engine::Particles<3>& p, double fraction) {
 
 std::optional<GrowthFit> fit_growth(const std::vector<std::pair<double, double>>& ratio_of_time,
                                     double turnover, double t_start, double saturation) {
+    // A run can level off far below `saturation` (resistivity that grows with
+    // |B| stops it): the exponential phase also ends a decade below the peak.
+    double peak = 0;
+    for (const auto& [t, ratio] : ratio_of_time)
+        if (t / turnover >= t_start) peak = std::max(peak, ratio);
+    const double level = std::min(saturation, 0.1 * peak);
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     GrowthFit fit;
     fit.t_start = t_start;
@@ -127,7 +133,7 @@ std::optional<GrowthFit> fit_growth(const std::vector<std::pair<double, double>>
         sxy += x * y;
         ++fit.samples;
         fit.t_end = x;
-        if (ratio > saturation) break;
+        if (ratio > level) break;
     }
     const double n = static_cast<double>(fit.samples);
     const double denominator = n * sxx - sx * sx;

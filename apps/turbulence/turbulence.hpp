@@ -64,8 +64,9 @@ struct GrowthFit {
     double t_start = 0, t_end = 0; // in T
     std::size_t samples = 0;
 };
-// Fits from t_start (in T) to the first sample whose ratio exceeds
-// `saturation` (or the last sample); empty when fewer than 3 samples qualify.
+// Fits from t_start (in T) to the first sample whose ratio exceeds `saturation`
+// or a tenth of the peak ratio after t_start, whichever is lower (or to the last
+// sample); empty when fewer than 3 samples qualify.
 std::optional<GrowthFit> fit_growth(const std::vector<std::pair<double, double>>& ratio_of_time,
                                     double turnover, double t_start, double saturation);
 

@@ -57,8 +57,8 @@ TEST(TurbulenceSetup, TurnoverTimeAndLattice) {
 // the saturation level, and refuses too few samples.
 TEST(TurbulenceSetup, GrowthFitRecoversAKnownRate) {
     std::vector<std::pair<double, double>> ratio;
-    for (int k = 0; k <= 200; ++k) {
-        const double t = 0.05 * k * T; // 0..10 T
+    for (int k = 0; k <= 300; ++k) {
+        const double t = 0.05 * k * T; // 0..15 T, levelling off at 0.02 from 10.8 T
         ratio.emplace_back(t, std::min(1e-10 * std::exp(1.7 * t / T), 0.02));
     }
     const auto fit = turb::fit_growth(ratio, T, 2.0, 1e-3);
@@ -69,6 +69,13 @@ TEST(TurbulenceSetup, GrowthFitRecoversAKnownRate) {
     // ln(1e-3 / 1e-10) / 1.7 = 9.48 T: the first sample above 1e-3 ends the fit.
     EXPECT_NEAR(fit->t_end, 9.5, 1e-9);
     EXPECT_FALSE(turb::fit_growth({{0.0, 1e-10}, {T, 2e-10}}, T, 0.0, 1e-3).has_value());
+    // Levelling off at 2e-5 (pm05 at 32^3): the fit ends at 2e-6, not on the plateau.
+    for (auto& [t, r] : ratio)
+        r = std::min(r, 2e-5);
+    const auto early = turb::fit_growth(ratio, T, 2.0, 1e-3);
+    ASSERT_TRUE(early.has_value());
+    EXPECT_NEAR(early->rate, 1.7, 1e-9);
+    EXPECT_NEAR(early->t_end, 5.85, 1e-9); // ln(2e-6 / 1e-10) / 1.7 = 5.83: the next sample
 }
 
 // A hydro scene carries no magnetic array and runs no magnetic effect.
