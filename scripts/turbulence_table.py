@@ -33,7 +33,8 @@ def row(folder):
     s = json.load(open(f"{folder}/summary.json"))
     d, p = s["diagnostics"], s["parameters"]
     e = np.genfromtxt(f"{folder}/energy.csv", delimiter=",", names=True)
-    T = d["turnover_time"]
+    # an interrupted run has no final diagnostics: T from its parameters
+    T = d.get("turnover_time") or 1.0 / (2 * float(p["mach"]) * float(p["sound-speed"]))
     t = e["time"] / T
     late = t >= 2
     mhd = "magnetic" in e.dtype.names
