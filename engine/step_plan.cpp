@@ -94,31 +94,26 @@ std::vector<Stage> StepPlan<Dim>::stages() {
         return out;
     };
     std::vector<engine::Stage> st;
-    // Forces that need only positions and time (driving): first in the list
-    // but sharing no field with the density solve, so they run beside it.
-    {
+    // A stage made of hooks alone: per block, or one global node over every particle.
+    auto add_hook_stage = [&](const char* name, Stage stage, bool global,
+                              bool holds_back_all = true) {
         std::vector<Participant> who;
-        auto hooks = hooks_at(Stage::external, who);
-        if (!hooks.empty())
-            st.push_back(make_stage("external", who, [this, hooks](std::size_t b) {
-                const auto ctx = context(b);
+        auto hooks = hooks_at(stage, who);
+        if (hooks.empty()) return;
+        st.push_back(make_stage(
+            name, who,
+            [this, hooks, global](std::size_t b) {
+                const auto ctx = context(global ? active_.size() : b); // global: every particle
                 for (const auto& [run, v] : hooks)
                     run(ctx, v);
-            }));
-    }
-    {
-        std::vector<Participant> who;
-        auto hooks = hooks_at(Stage::external_reduce, who);
-        if (!hooks.empty())
-            st.push_back(make_stage(
-                "external reduce", who,
-                [this, hooks](std::size_t) {
-                    const auto ctx = context(active_.size()); // every particle
-                    for (const auto& [run, v] : hooks)
-                        run(ctx, v);
-                },
-                true, false)); // its results are in declared fields: no barrier
-    }
+            },
+            global, holds_back_all));
+    };
+    // Forces that need only positions and time (driving): first in the list
+    // but sharing no field with the density solve, so they run beside it. The
+    // global mean removal keeps its results in declared fields: no barrier.
+    add_hook_stage("external", Stage::external, false);
+    add_hook_stage("external reduce", Stage::external_reduce, true, false);
     std::visit(
         [&](auto kernel) {
             using K = decltype(kernel);
@@ -160,16 +155,7 @@ std::vector<Stage> StepPlan<Dim>::stages() {
                         }));
                 }
             }
-            {
-                std::vector<Participant> who;
-                auto hooks = hooks_at(Stage::switches, who);
-                if (!hooks.empty())
-                    st.push_back(make_stage("switches", who, [this, hooks](std::size_t b) {
-                        const auto ctx = context(b);
-                        for (const auto& [run, v] : hooks)
-                            run(ctx, v);
-                    }));
-            }
+            add_hook_stage("switches", Stage::switches, false);
             // Every pair term in one walk, then the own-particle terms.
             {
                 std::vector<Participant> who;
@@ -202,19 +188,7 @@ std::vector<Stage> StepPlan<Dim>::stages() {
         },
         s_.kernel);
     // Global reductions between the forces and the kick: one node, block order.
-    {
-        std::vector<Participant> who;
-        auto hooks = hooks_at(Stage::reduce, who);
-        if (!hooks.empty())
-            st.push_back(make_stage(
-                "reduce", who,
-                [this, hooks](std::size_t) {
-                    const auto ctx = context(active_.size()); // every particle
-                    for (const auto& [run, v] : hooks)
-                        run(ctx, v);
-                },
-                true));
-    }
+    add_hook_stage("reduce", Stage::reduce, true);
     // Closing kick of every evolved variable and the timestep limits.
     {
         std::vector<Participant> who;

@@ -122,18 +122,25 @@ int main(int argc, char** argv) {
 
         apps::Run<3> driver(o, "sph-turbulence", params);
         const double cs = topt.sound_speed;
-        driver.add_column("mach_rms", [cs](const engine::Simulation<3>& s) {
-            return turb::flow_statistics(s.particles(), cs).mach_rms_mass;
-        });
-        driver.add_column("mach_rms_volume", [cs](const engine::Simulation<3>& s) {
-            return turb::flow_statistics(s.particles(), cs).mach_rms_volume;
-        });
-        driver.add_column("density_max", [cs](const engine::Simulation<3>& s) {
-            return turb::flow_statistics(s.particles(), cs).density_max;
-        });
-        driver.add_column("momentum_total", [cs](const engine::Simulation<3>& s) {
-            return turb::flow_statistics(s.particles(), cs).momentum;
-        });
+        // One sweep over the particles per step for the four columns.
+        struct {
+            double time = -1;
+            std::size_t step = 0;
+            turb::FlowStatistics value;
+        } cached;
+        auto stats = [&cached, cs](const engine::Simulation<3>& s) {
+            if (s.time() != cached.time || s.steps() != cached.step) {
+                cached.value = turb::flow_statistics(s.particles(), cs);
+                cached.time = s.time();
+                cached.step = s.steps();
+            }
+            return cached.value;
+        };
+        driver.add_column("mach_rms", [stats](const auto& s) { return stats(s).mach_rms_mass; });
+        driver.add_column("mach_rms_volume",
+                          [stats](const auto& s) { return stats(s).mach_rms_volume; });
+        driver.add_column("density_max", [stats](const auto& s) { return stats(s).density_max; });
+        driver.add_column("momentum_total", [stats](const auto& s) { return stats(s).momentum; });
         if (mhd)
             driver.add_column("emag_over_ekin", [](const engine::Simulation<3>& s) {
                 const auto& g = s.diagnostics();
@@ -199,7 +206,7 @@ int main(int argc, char** argv) {
                 entry["time_in_turnover_times"] = s.time() / T;
                 entry["kinetic_energy"] = g["kinetic"];
                 if (mhd) entry["magnetic_energy"] = g["magnetic"];
-                entry["mach_rms"] = turb::flow_statistics(s.particles(), cs).mach_rms_mass;
+                entry["mach_rms"] = stats(s).mach_rms_mass;
             });
         return result.exit_code;
     });
