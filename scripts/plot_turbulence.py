@@ -34,6 +34,7 @@ import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 # Elements (particles x stencil pixels) handled at once; about 8 float64 or
 # int64 arrays of this size live together, so ~200 MB.
@@ -280,7 +281,10 @@ def show_column_density(fig, ax, image, extent, title):
     lo = max(positive.min(), hi * 1e-4) if positive.size else hi * 1e-4
     im = ax.imshow(np.maximum(image, lo), origin="lower", extent=extent, cmap="magma",
                    norm=LogNorm(vmin=lo, vmax=hi), interpolation="nearest")
-    fig.colorbar(im, ax=ax, shrink=0.85, label=r"$\int \rho\,dz$")
+    # label the minor ticks too: the range is often under a decade
+    bar = fig.colorbar(im, ax=ax, shrink=0.85, label=r"$\int \rho\,dz$")
+    bar.ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.2g"))
+    bar.ax.yaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%.2g"))
     label_map(ax, title)
 
 
