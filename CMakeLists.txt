@@ -12,7 +12,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 set(SPMHD_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan+UBSan) or thread (TSan)")
-option(SPMHD_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(SPMHD_NATIVE "Tune for the build machine (-march=native)" ON)
 
 # Warnings on and clean. -fno-math-errno lets loops vectorise without
 # -ffast-math, which would drop the NaN checks the engine relies on.

@@ -3,8 +3,10 @@
 #include "physics/periodic.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -12,6 +14,10 @@
 
 namespace engine {
 namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 // Interleaves the bits of quantised coordinates (Morton / Z order), so that
 // particles close in space are close in memory and blocks are compact.
@@ -50,7 +56,8 @@ std::vector<std::uint32_t> morton_order(const Particles<Dim>& p, const Box<Dim>&
     std::vector<std::uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
     const auto& ids = p.ids();
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    // A total order (ties by id), so the parallel sort's result is unique.
+    tbb::parallel_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
         return key[a] != key[b] ? key[a] < key[b] : ids[a] < ids[b];
     });
     return order;
@@ -83,7 +90,11 @@ NeighbourMaintenance<Dim>::NeighbourMaintenance(Box<Dim> box, double kernel_radi
 template <int Dim>
 void NeighbourMaintenance<Dim>::rebuild(Particles<Dim>& p) {
     const std::size_t n = p.size();
-    p.permute(morton_order(p, box_));
+    auto t0 = std::chrono::steady_clock::now();
+    const auto order = morton_order(p, box_);
+    profile_.sort = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    p.permute(order);
     search_radius_.resize(n);
     const double* h = p.col(Field::smoothing_length);
     for (std::size_t i = 0; i < n; ++i)
@@ -92,6 +103,7 @@ void NeighbourMaintenance<Dim>::rebuild(Particles<Dim>& p) {
         const double* x = p.col(Field::position, d);
         x_build_[d].assign(x, x + n);
     }
+    profile_.permute = seconds_since(t0);
     build_lists(n);
 }
 
@@ -111,6 +123,7 @@ void NeighbourMaintenance<Dim>::restore(const Particles<Dim>& p,
                                     std::to_string(n) + " particles");
     x_build_ = x_build;
     search_radius_ = std::move(search_radius);
+    profile_ = {};
     build_lists(n);
 }
 
@@ -119,7 +132,15 @@ void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
     std::array<const double*, Dim> x;
     for (int d = 0; d < Dim; ++d)
         x[d] = x_build_[d].data();
-    lists_ = search_.build(x, search_radius_.data(), n);
+    auto t0 = std::chrono::steady_clock::now();
+    search_.build(x, search_radius_.data(), n, lists_, &profile_.search_phases);
+    profile_.search = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    // Until compacted, a particle interacts with all its candidates.
+    interaction_index_ = lists_.index;
+    interaction_count_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+        interaction_count_[i] = static_cast<std::uint32_t>(lists_.count(i));
 
     // Halo of each block: the blocks holding its particles' neighbours.
     const std::size_t nb = block_count(n);
@@ -127,13 +148,49 @@ void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
     tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
         std::vector<char> mark(nb, 0);
         mark[b] = 1;
-        for (std::size_t i = b * block_size_; i < std::min(n, (b + 1) * block_size_); ++i)
+        for (std::size_t i = b * block_size_; i < std::min(n, (b + 1) * block_size_); ++i) {
+            // Sorted lists: one division per block met, not one per pair.
+            std::size_t end_of_block = 0;
             for (auto j : lists_.of(i))
-                mark[j / block_size_] = 1;
+                if (j >= end_of_block) {
+                    const std::size_t c = j / block_size_;
+                    mark[c] = 1;
+                    end_of_block = (c + 1) * block_size_;
+                }
+        }
         for (std::size_t c = 0; c < nb; ++c)
             if (mark[c]) halos_[b].push_back(static_cast<std::uint32_t>(c));
     });
+    profile_.halos = seconds_since(t0);
     dmax_ = 0;
+}
+
+template <int Dim>
+void NeighbourMaintenance<Dim>::compact(std::size_t first, std::size_t last,
+                                        const std::array<const double*, Dim>& x, const double* h,
+                                        const physics::PeriodicWrap<Dim>& wrap) {
+    // 1e-10 relative in r^2: far above round-off, far below any kernel's tail.
+    const double widen = 1.0 + 1e-10;
+    const double R2 = kernel_radius_ * kernel_radius_ * widen;
+    for (std::size_t i = first; i < last; ++i) {
+        const std::uint32_t* cand = lists_.index.data() + lists_.offset[i];
+        const std::size_t nc = lists_.count(i);
+        std::uint32_t* out = interaction_index_.data() + lists_.offset[i];
+        const double hi = h[i];
+        std::uint32_t kept = 0;
+        for (std::size_t k = 0; k < nc; ++k) {
+            const std::uint32_t j = cand[k];
+            double r2 = 0;
+            for (int d = 0; d < Dim; ++d) {
+                const double dx = wrap.apply(x[d][i] - x[d][j], d);
+                r2 += dx * dx;
+            }
+            const double hmax = std::max(hi, h[j]);
+            out[kept] = j; // branch-free: written always, kept when inside
+            kept += r2 < R2 * hmax * hmax ? 1u : 0u;
+        }
+        interaction_count_[i] = kept;
+    }
 }
 
 template <int Dim>

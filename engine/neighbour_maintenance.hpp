@@ -5,16 +5,32 @@
 //   engine::NeighbourMaintenance<3> nm(box, kernel_radius, skin, block_size);
 //   nm.rebuild(particles);               // sorts particles, builds lists and halos
 //   if (!nm.valid(particles)) nm.rebuild(particles);
+//   nm.compact(first, last, x, h, wrap); // after the density solve: the interacting pairs
+//
+// Two lists per particle: the candidates (every b within the search radius,
+// skin included), which the density solve walks because h is still moving,
+// and the interactions, the candidates with r_ab < R max(h_a, h_b) once h is
+// known, which every later walk uses. A larger skin then costs the density
+// solve alone, not every loop.
 #pragma once
 
 #include "engine/neighbours.hpp"
 #include "engine/particles.hpp"
 #include "engine/step_graph.hpp"
+#include "physics/periodic.hpp"
 
 #include <array>
 #include <vector>
 
 namespace engine {
+
+// Wall seconds of each phase of the last rebuild, for benchmarks and the
+// timing table.
+struct RebuildProfile {
+    double sort = 0, permute = 0, search = 0, halos = 0;
+    SearchProfile search_phases; // tree, query and merge inside `search`
+    double total() const { return sort + permute + search + halos; }
+};
 
 template <int Dim>
 class NeighbourMaintenance {
@@ -37,6 +53,16 @@ public:
     bool valid(const Particles<Dim>& p);
 
     const NeighbourLists& lists() const { return lists_; }
+    // Compacts the candidate lists of particles [first, last) to the pairs
+    // with r_ab^2 < (R max(h_a, h_b))^2, slightly widened so that every walk's
+    // own support test (q < R or r^2 < R^2 h^2) sees a superset of its pairs.
+    void compact(std::size_t first, std::size_t last, const std::array<const double*, Dim>& x,
+                 const double* h, const physics::PeriodicWrap<Dim>& wrap);
+    // Interaction list of particle i: interaction_index() + lists().offset[i],
+    // interaction_count()[i] entries, sorted. Valid after compact() for i.
+    const std::uint32_t* interaction_index() const { return interaction_index_.data(); }
+    const std::uint32_t* interaction_count() const { return interaction_count_.data(); }
+    const RebuildProfile& last_profile() const { return profile_; }
     const BlockHalos& halos() const { return halos_; }
     const double* search_radius() const { return search_radius_.data(); }
     double dmax() const { return dmax_; }
@@ -52,10 +78,12 @@ private:
     std::size_t block_size_;
     NeighbourSearch<Dim> search_;
     NeighbourLists lists_;
+    std::vector<std::uint32_t> interaction_index_, interaction_count_;
     BlockHalos halos_;
     std::vector<double> search_radius_;
     std::array<std::vector<double>, Dim> x_build_;
     double dmax_ = 0;
+    RebuildProfile profile_;
 };
 
 extern template class NeighbourMaintenance<1>;

@@ -1,10 +1,14 @@
 #include "engine/neighbours.hpp"
 
+#include "physics/periodic.hpp"
+
 #include <nanoflann.hpp>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -127,12 +131,21 @@ void for_each_image(const Box<Dim>& box, const double* p, double r, Fn&& fn) {
 } // namespace
 
 template <int Dim>
-NeighbourLists NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x,
-                                           const double* radius, std::size_t n) const {
-    check_box(box_, radius, n);
+NeighbourLists kdtree_neighbours(const Box<Dim>& box, const std::array<const double*, Dim>& x,
+                                 const double* radius, std::size_t n, SearchProfile* profile) {
+    using clock = std::chrono::steady_clock;
+    auto lap = [t = clock::now()]() mutable {
+        const auto now = clock::now();
+        const double s = std::chrono::duration<double>(now - t).count();
+        t = now;
+        return s;
+    };
+    SearchProfile times;
+    check_box(box, radius, n);
     SoaCloud<Dim> cloud{x, n};
     Tree<Dim> tree(Dim, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     tree.buildIndex();
+    times.tree = lap();
     std::vector<std::vector<std::uint32_t>> directed(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
         std::vector<std::pair<std::uint32_t, double>> matches;
@@ -142,7 +155,7 @@ NeighbourLists NeighbourSearch<Dim>::build(const std::array<const double*, Dim>&
             for (int d = 0; d < Dim; ++d)
                 p[d] = x[d][i];
             auto& out = directed[i];
-            for_each_image<Dim>(box_, p, radius[i], [&](const std::array<double, Dim>& s) {
+            for_each_image<Dim>(box, p, radius[i], [&](const std::array<double, Dim>& s) {
                 double q[Dim];
                 for (int d = 0; d < Dim; ++d)
                     q[d] = p[d] + s[d];
@@ -153,7 +166,264 @@ NeighbourLists NeighbourSearch<Dim>::build(const std::array<const double*, Dim>&
             });
         }
     });
-    return symmetrise(directed);
+    times.query = lap();
+    NeighbourLists lists = symmetrise(directed);
+    times.merge = lap();
+    if (profile) *profile = times;
+    return lists;
+}
+
+// --- The chunk tree ---------------------------------------------------------
+//
+// The store is sorted along a space-filling curve, so consecutive particles
+// are close in space. Leaves are fixed runs of kLeaf consecutive particles;
+// each level above groups kFan consecutive nodes. A node keeps its bounding
+// box and the largest search radius inside it, so one walk per leaf finds
+// every leaf whose particles may be within max(r_a, r_b) of one of its own:
+// the lists come out symmetric and sorted, with no transposition.
+namespace {
+
+constexpr std::size_t kLeaf = 16;
+constexpr std::size_t kFan = 8;
+
+template <int Dim>
+struct ChunkNode {
+    std::array<double, Dim> centre{}, half{};
+    double rmax = 0;
+    std::uint32_t first = 0, last = 0; // children (particles for a leaf)
+};
+
+template <int Dim>
+using ChunkLevels = std::vector<std::vector<ChunkNode<Dim>>>; // [0]: leaves
+
+template <int Dim>
+ChunkNode<Dim> node_from_bounds(const std::array<double, Dim>& lo,
+                                const std::array<double, Dim>& hi, double rmax, std::uint32_t first,
+                                std::uint32_t last) {
+    ChunkNode<Dim> node;
+    for (int d = 0; d < Dim; ++d) {
+        node.centre[d] = 0.5 * (lo[d] + hi[d]);
+        node.half[d] = 0.5 * (hi[d] - lo[d]);
+    }
+    node.rmax = rmax;
+    node.first = first;
+    node.last = last;
+    return node;
+}
+
+template <int Dim>
+ChunkLevels<Dim> build_chunk_tree(const std::array<const double*, Dim>& x, const double* radius,
+                                  std::size_t n) {
+    ChunkLevels<Dim> levels(1);
+    levels[0].resize((n + kLeaf - 1) / kLeaf);
+    tbb::parallel_for(std::size_t(0), levels[0].size(), [&](std::size_t k) {
+        const std::size_t first = k * kLeaf, last = std::min(n, first + kLeaf);
+        std::array<double, Dim> lo, hi;
+        lo.fill(std::numeric_limits<double>::infinity());
+        hi.fill(-std::numeric_limits<double>::infinity());
+        double rmax = 0;
+        for (std::size_t i = first; i < last; ++i) {
+            for (int d = 0; d < Dim; ++d) {
+                lo[d] = std::min(lo[d], x[d][i]);
+                hi[d] = std::max(hi[d], x[d][i]);
+            }
+            rmax = std::max(rmax, radius[i]);
+        }
+        levels[0][k] = node_from_bounds<Dim>(lo, hi, rmax, static_cast<std::uint32_t>(first),
+                                             static_cast<std::uint32_t>(last));
+    });
+    while (levels.back().size() > 1) {
+        const auto& below = levels.back();
+        std::vector<ChunkNode<Dim>> above((below.size() + kFan - 1) / kFan);
+        for (std::size_t k = 0; k < above.size(); ++k) {
+            const std::size_t first = k * kFan, last = std::min(below.size(), first + kFan);
+            std::array<double, Dim> lo, hi;
+            lo.fill(std::numeric_limits<double>::infinity());
+            hi.fill(-std::numeric_limits<double>::infinity());
+            double rmax = 0;
+            for (std::size_t c = first; c < last; ++c) {
+                for (int d = 0; d < Dim; ++d) {
+                    lo[d] = std::min(lo[d], below[c].centre[d] - below[c].half[d]);
+                    hi[d] = std::max(hi[d], below[c].centre[d] + below[c].half[d]);
+                }
+                rmax = std::max(rmax, below[c].rmax);
+            }
+            above[k] = node_from_bounds<Dim>(lo, hi, rmax, static_cast<std::uint32_t>(first),
+                                             static_cast<std::uint32_t>(last));
+        }
+        levels.push_back(std::move(above));
+    }
+    return levels;
+}
+
+// Squared distance between two boxes (centre, half widths), minimum image on
+// periodic axes; a point is a box of zero width.
+template <int Dim>
+double box_gap2(const std::array<double, Dim>& ca, const std::array<double, Dim>& ha,
+                const std::array<double, Dim>& cb, const std::array<double, Dim>& hb,
+                const physics::PeriodicWrap<Dim>& wrap) {
+    double g2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+        const double gap = std::fabs(wrap.apply(ca[d] - cb[d], d)) - ha[d] - hb[d];
+        if (gap > 0) g2 += gap * gap;
+    }
+    return g2;
+}
+
+// Leaves that may hold a neighbour of a particle of `leaf`, in index order.
+template <int Dim>
+void candidate_leaves(const ChunkLevels<Dim>& levels, const ChunkNode<Dim>& leaf,
+                      const physics::PeriodicWrap<Dim>& wrap, std::vector<std::uint32_t>& out) {
+    out.clear();
+    struct Item {
+        std::uint32_t level, node;
+    };
+    thread_local std::vector<Item> stack;
+    stack.clear();
+    const auto top = static_cast<std::uint32_t>(levels.size() - 1);
+    stack.push_back({top, 0});
+    while (!stack.empty()) {
+        const Item it = stack.back();
+        stack.pop_back();
+        const ChunkNode<Dim>& node = levels[it.level][it.node];
+        const double reach = std::max(leaf.rmax, node.rmax);
+        if (box_gap2<Dim>(leaf.centre, leaf.half, node.centre, node.half, wrap) >= reach * reach)
+            continue;
+        if (it.level == 0) {
+            out.push_back(it.node);
+            continue;
+        }
+        for (std::uint32_t c = node.last; c-- > node.first;) // pushed backwards: popped in order
+            stack.push_back({it.level - 1, c});
+    }
+}
+
+} // namespace
+
+template <int Dim>
+NeighbourLists NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x,
+                                           const double* radius, std::size_t n,
+                                           SearchProfile* profile) const {
+    NeighbourLists lists;
+    build(x, radius, n, lists, profile);
+    return lists;
+}
+
+template <int Dim>
+void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const double* radius,
+                                 std::size_t n, NeighbourLists& lists,
+                                 SearchProfile* profile) const {
+    using clock = std::chrono::steady_clock;
+    auto lap = [t = clock::now()]() mutable {
+        const auto now = clock::now();
+        const double s = std::chrono::duration<double>(now - t).count();
+        t = now;
+        return s;
+    };
+    SearchProfile times;
+    check_box(box_, radius, n);
+    lists.offset.assign(n + 1, 0);
+    if (n == 0) {
+        lists.index.clear();
+        if (profile) *profile = times;
+        return;
+    }
+    const physics::PeriodicWrap<Dim> wrap(box_.periods());
+    const ChunkLevels<Dim> levels = build_chunk_tree<Dim>(x, radius, n);
+    times.tree = lap();
+
+    // Per leaf: its particles' lists, back to back; counts go to offset[i + 1].
+    const auto& leaves = levels[0];
+    auto& found = scratch_; // kept between builds: no fresh pages to fault in
+    found.resize(leaves.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 4), [&](const auto& r) {
+        std::vector<std::uint32_t> near;
+        // The near leaves' boxes as columns, so each particle tests them all in one vector loop.
+        std::array<std::vector<double>, Dim> near_centre, near_half;
+        std::vector<double> near_rmax;
+        std::vector<std::int64_t> hit;
+        for (std::size_t a = r.begin(); a != r.end(); ++a) {
+            candidate_leaves<Dim>(levels, leaves[a], wrap, near);
+            const std::size_t nn = near.size();
+            for (int d = 0; d < Dim; ++d) {
+                near_centre[d].resize(nn);
+                near_half[d].resize(nn);
+            }
+            near_rmax.resize(nn);
+            hit.resize(nn);
+            for (std::size_t c = 0; c < nn; ++c) {
+                const ChunkNode<Dim>& leaf = leaves[near[c]];
+                for (int d = 0; d < Dim; ++d) {
+                    near_centre[d][c] = leaf.centre[d];
+                    near_half[d][c] = leaf.half[d];
+                }
+                near_rmax[c] = leaf.rmax;
+            }
+            auto& out = found[a];
+            out.clear();
+            for (std::uint32_t i = leaves[a].first; i < leaves[a].last; ++i) {
+                std::array<double, Dim> xi;
+                for (int d = 0; d < Dim; ++d)
+                    xi[d] = x[d][i];
+                const double ri = radius[i];
+                const std::size_t start = out.size();
+#pragma omp simd
+                for (std::size_t c = 0; c < nn; ++c) {
+                    double g2 = 0;
+                    for (int d = 0; d < Dim; ++d) {
+                        const double gap =
+                            std::fabs(wrap.apply(xi[d] - near_centre[d][c], d)) - near_half[d][c];
+                        g2 += gap > 0 ? gap * gap : 0.0;
+                    }
+                    const double reach = std::max(ri, near_rmax[c]);
+                    hit[c] = g2 < reach * reach ? 1 : 0;
+                }
+                for (std::size_t c = 0; c < nn; ++c) {
+                    if (!hit[c]) continue;
+                    const ChunkNode<Dim>& leaf = leaves[near[c]];
+                    // Same test as brute force: r_ab^2 < max(r_a, r_b)^2, self
+                    // excluded; a vector loop for the mask, then a branch-free append.
+                    const std::uint32_t j0 = leaf.first;
+                    const std::size_t nj = leaf.last - leaf.first;
+                    std::array<const double*, Dim> xj; // contiguous: plain vector loads
+                    for (int d = 0; d < Dim; ++d)
+                        xj[d] = x[d] + j0;
+                    const double* rj = radius + j0;
+                    std::int64_t keep[kLeaf];
+#pragma omp simd
+                    for (std::size_t k = 0; k < nj; ++k) {
+                        double r2 = 0;
+                        for (int d = 0; d < Dim; ++d) {
+                            const double dx = wrap.apply(xi[d] - xj[d][k], d);
+                            r2 += dx * dx;
+                        }
+                        const double rr = std::max(ri, rj[k]);
+                        keep[k] = r2 < rr * rr ? 1 : 0;
+                    }
+                    if (i >= j0 && i < j0 + nj) keep[i - j0] = 0;
+                    std::size_t pos = out.size();
+                    out.resize(pos + nj);
+                    std::uint32_t* buf = out.data();
+                    for (std::uint32_t k = 0; k < nj; ++k) {
+                        buf[pos] = j0 + k;
+                        pos += static_cast<std::size_t>(keep[k]);
+                    }
+                    out.resize(pos);
+                }
+                lists.offset[i + 1] = out.size() - start;
+            }
+        }
+    });
+    times.query = lap();
+    for (std::size_t i = 0; i < n; ++i)
+        lists.offset[i + 1] += lists.offset[i];
+    lists.index.resize(lists.offset[n]);
+    tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t a) {
+        std::copy(found[a].begin(), found[a].end(),
+                  lists.index.begin() + static_cast<long>(lists.offset[leaves[a].first]));
+    });
+    times.merge = lap();
+    if (profile) *profile = times;
 }
 
 template <int Dim>
@@ -182,6 +452,12 @@ NeighbourLists brute_force_neighbours(const Box<Dim>& box, const std::array<cons
     return out;
 }
 
+template NeighbourLists kdtree_neighbours<1>(const Box<1>&, const std::array<const double*, 1>&,
+                                             const double*, std::size_t, SearchProfile*);
+template NeighbourLists kdtree_neighbours<2>(const Box<2>&, const std::array<const double*, 2>&,
+                                             const double*, std::size_t, SearchProfile*);
+template NeighbourLists kdtree_neighbours<3>(const Box<3>&, const std::array<const double*, 3>&,
+                                             const double*, std::size_t, SearchProfile*);
 template class NeighbourSearch<1>;
 template class NeighbourSearch<2>;
 template class NeighbourSearch<3>;

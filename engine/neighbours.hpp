@@ -1,4 +1,6 @@
-// Cached neighbour lists from nanoflann's KD-tree, periodic images included.
+// Cached neighbour lists, periodic images included, from a tree over runs of
+// consecutive particles (fast when the store is sorted along a space-filling
+// curve, correct in any order).
 //
 //   engine::NeighbourSearch<3> search(box);
 //   engine::NeighbourLists lists = search.build(x, search_radius, n);
@@ -40,19 +42,37 @@ struct NeighbourLists {
     std::size_t total() const { return index.size(); }
 };
 
+// Wall seconds of the phases of one search.
+struct SearchProfile {
+    double tree = 0, query = 0, merge = 0;
+};
+
 template <int Dim>
 class NeighbourSearch {
 public:
     explicit NeighbourSearch(Box<Dim> box) : box_(box) {}
     // x[d] points at n coordinates; radius[i] is particle i's search radius.
+    // Parallel over leaves, and the same lists for any thread count.
     // Throws std::runtime_error when a periodic box is shorter than twice the
     // largest radius (the minimum image would be ambiguous).
     NeighbourLists build(const std::array<const double*, Dim>& x, const double* radius,
-                         std::size_t n) const;
+                         std::size_t n, SearchProfile* profile = nullptr) const;
+    // The same into `out`, reusing its storage and this search's scratch
+    // (one build at a time per NeighbourSearch).
+    void build(const std::array<const double*, Dim>& x, const double* radius, std::size_t n,
+               NeighbourLists& out, SearchProfile* profile = nullptr) const;
 
 private:
     Box<Dim> box_;
+    mutable std::vector<std::vector<std::uint32_t>> scratch_; // per leaf
 };
+
+// The same lists from nanoflann's KD-tree with periodic images (the engine's
+// first search, kept as a reference for tests and the rebuild benchmark).
+template <int Dim>
+NeighbourLists kdtree_neighbours(const Box<Dim>& box, const std::array<const double*, Dim>& x,
+                                 const double* radius, std::size_t n,
+                                 SearchProfile* profile = nullptr);
 
 // Reference O(n^2) search with the same semantics, for tests.
 template <int Dim>

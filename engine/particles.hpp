@@ -7,6 +7,8 @@
 
 #include "engine/fields.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -80,12 +82,16 @@ public:
     const std::vector<std::int64_t>& ids() const { return ids_; }
 
     // Reorders every allocated column: new particle i is old particle order[i].
+    // The scratch column is kept, so repeated sorts fault in no fresh pages.
     void permute(const std::vector<std::uint32_t>& order) {
-        std::vector<double> tmp(n_);
+        std::vector<double>& tmp = permute_scratch_;
+        tmp.resize(n_);
         for (auto& cols : columns_)
             for (auto& c : cols) {
-                for (std::size_t i = 0; i < n_; ++i)
-                    tmp[i] = c[order[i]];
+                tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 4096), [&](const auto& r) {
+                    for (std::size_t i = r.begin(); i != r.end(); ++i)
+                        tmp[i] = c[order[i]];
+                });
                 c.swap(tmp);
             }
         std::vector<std::int64_t> idtmp(n_);
@@ -109,6 +115,7 @@ private:
     FieldSet allocated_;
     std::vector<std::int64_t> ids_;
     std::array<std::vector<std::vector<double>>, static_cast<std::size_t>(Field::count)> columns_;
+    std::vector<double> permute_scratch_;
 };
 
 } // namespace engine

@@ -53,7 +53,7 @@ DensityTally density_block(const BlockContext<Dim>& ctx, const FieldView& v,
     thread_local std::vector<double> r2;
     DensityTally tally;
     for (const std::uint32_t i : ctx.active) {
-        const auto nb = ctx.neighbours(i);
+        const auto nb = ctx.candidates(i);
         r2.resize(nb.size());
         prm.h_max = (search_radius[i] - 2.0 * dmax) / K::radius;
         const auto res =

@@ -63,6 +63,15 @@ std::vector<physics::Effect<Dim>> checked_effects(const Scene<Dim>& scene, Parti
     return effects;
 }
 
+// True when every block's halo is a subset of its halo in `wide` (same block count).
+bool halos_within(const BlockHalos& halos, const BlockHalos& wide) {
+    if (halos.size() != wide.size() || wide.empty()) return false;
+    for (std::size_t b = 0; b < halos.size(); ++b)
+        if (!std::includes(wide[b].begin(), wide[b].end(), halos[b].begin(), halos[b].end()))
+            return false;
+    return true;
+}
+
 } // namespace
 
 template <int Dim>
@@ -113,10 +122,26 @@ void Simulation<Dim>::rebuild_neighbours() {
     const auto t0 = std::chrono::steady_clock::now();
     neighbours_.rebuild(p_);
     refresh_columns();
-    graph_.build(plan_.stages(), neighbours_.halos());
+    const auto& prof = neighbours_.last_profile();
+    stats_.sort += prof.sort;
+    stats_.permute += prof.permute;
+    stats_.tree += prof.search_phases.tree;
+    stats_.query += prof.search_phases.query;
+    stats_.merge += prof.search_phases.merge;
+    stats_.halos += prof.halos;
+    // The graph depends only on the block halos, and a graph wired from wider
+    // halos is still correct (extra edges only order more): a rebuild whose
+    // halos fit inside the graph's keeps it.
+    if (!halos_within(neighbours_.halos(), graph_halos_)) {
+        const auto tg = std::chrono::steady_clock::now();
+        graph_.build(plan_.stages(), neighbours_.halos());
+        graph_halos_ = neighbours_.halos();
+        ++stats_.graph_builds;
+        stats_.graph += seconds_since(tg);
+    }
     ++stats_.rebuilds;
     record_phase(timers_, "neighbours", steps_, t0);
-    timers_.add("neighbours", seconds_since(t0) * active_threads());
+    timers_.add_phase("neighbours", seconds_since(t0));
 }
 
 template <int Dim>
@@ -188,7 +213,7 @@ double Simulation<Dim>::step(double dt_max) {
                              " in stage 'drift' at step " + std::to_string(steps_) +
                              ": particle id " + std::to_string(p_.ids()[bad.particle]));
     record_phase(timers_, "drift", steps_, t0);
-    timers_.add("drift", seconds_since(t0) * active_threads());
+    timers_.add_phase("drift", seconds_since(t0));
     if (!neighbours_.valid(p_)) rebuild_neighbours();
     run_graph();
     time_ += dt_;
@@ -285,6 +310,7 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
                         require(s.neighbour_reference, "search_radius", n, "neighbour data"));
     refresh_columns();
     graph_.build(plan_.stages(), neighbours_.halos());
+    graph_halos_ = neighbours_.halos();
     for (auto& e : effects_)
         for (auto& st : e.state)
             st.restore(require(s.effects, e.name + "." + st.name, 0, "effect state"));

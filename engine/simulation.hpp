@@ -32,8 +32,11 @@ namespace engine {
 
 struct StepStats {
     std::size_t rebuilds = 0;
+    std::size_t graph_builds = 0;        // rebuilds whose block halos changed (a new task graph)
     std::size_t density_evaluations = 0; // kernel-sum passes, summed over particles
     std::size_t reruns = 0;              // steps repeated because h outgrew the lists
+    // Wall seconds of the rebuild phases, summed over rebuilds.
+    double sort = 0, permute = 0, tree = 0, query = 0, merge = 0, halos = 0, graph = 0;
 };
 
 template <int Dim>
@@ -69,6 +72,8 @@ public:
     double hfact() const { return hfact_; }
     const DiagnosticTable& diagnostics() const { return diagnostics_; }
     const NeighbourLists& neighbours() const { return neighbours_.lists(); }
+    // Candidate and interaction lists, block halos, the last rebuild's phases.
+    const NeighbourMaintenance<Dim>& neighbour_maintenance() const { return neighbours_; }
     const StepGraph& graph() const { return graph_; }
     const StepPlan<Dim>& plan() const { return plan_; }
     const Integrator<Dim>& integrator() const { return integrator_; }
@@ -99,6 +104,7 @@ private:
     DiagnosticTable diagnostics_;
     StepPlan<Dim> plan_;
     StepGraph graph_;
+    BlockHalos graph_halos_; // the halos graph_ was built from
     Schedule schedule_ = Schedule::graph;
     double dt_ = 0, dt_next_ = 0, time_ = 0;
     std::size_t steps_ = 0;

@@ -36,8 +36,8 @@ void StepGraph::derive_edges(const BlockHalos& halos) {
         const Stage& S = stages_[s];
         for (std::uint32_t t = 0; t < s; ++t) {
             const Stage& T = stages_[t];
-            const bool own =
-                S.reads_own.intersects(T.writes) || S.writes.intersects(T.reads_own | T.writes);
+            const bool own = T.precedes_own || S.reads_own.intersects(T.writes) ||
+                             S.writes.intersects(T.reads_own | T.writes);
             const bool halo =
                 S.reads_halo.intersects(T.writes) || S.writes.intersects(T.reads_halo);
             if (T.global) { // everything after a reduction waits for it

@@ -19,7 +19,8 @@
 //   S writes what T reads or writes (own)     -> T(b) -> S(b)
 // A global stage conflicts through every block: all T(c) -> G, and G -> S(b)
 // for every later stage S (or, without holds_back_all, every later stage S
-// that conflicts with it).
+// that conflicts with it). A stage that precedes_own: T(b) -> S(b) for every
+// later S.
 #pragma once
 
 #include "engine/fields.hpp"
@@ -46,6 +47,9 @@ struct Stage {
     // `holds_back_all` is false: then only the later nodes that conflict with it.
     bool global = false;
     bool holds_back_all = true;
+    // Its per-block results live outside the particle store (the interaction
+    // lists): every later stage's node b waits for its node b.
+    bool precedes_own = false;
 };
 
 // halo[b]: sorted blocks holding neighbours of block b's particles, b included.

@@ -37,6 +37,14 @@ void StepPlan<Dim>::set_blocks(std::size_t blocks, std::size_t block_size, std::
 
 template <int Dim>
 physics::BlockContext<Dim> StepPlan<Dim>::context(std::size_t b) const {
+    auto ctx = candidate_context(b);
+    ctx.pair_index = s_.neighbours.interaction_index();
+    ctx.pair_count = s_.neighbours.interaction_count();
+    return ctx;
+}
+
+template <int Dim>
+physics::BlockContext<Dim> StepPlan<Dim>::candidate_context(std::size_t b) const {
     physics::BlockContext<Dim> ctx;
     ctx.block = b;
     ctx.active = b < active_.size() ? std::span<const std::uint32_t>(active_[b])
@@ -100,10 +108,13 @@ std::vector<Stage> StepPlan<Dim>::stages() {
         std::vector<Participant> who;
         auto hooks = hooks_at(stage, who);
         if (hooks.empty()) return;
+        // Stages before the density solve see the candidate lists only.
+        const bool compacted = stage != Stage::external && stage != Stage::external_reduce;
         st.push_back(make_stage(
             name, who,
-            [this, hooks, global](std::size_t b) {
-                const auto ctx = context(global ? active_.size() : b); // global: every particle
+            [this, hooks, global, compacted](std::size_t b) {
+                const std::size_t block = global ? active_.size() : b; // global: every particle
+                const auto ctx = compacted ? context(block) : candidate_context(block);
                 for (const auto& [run, v] : hooks)
                     run(ctx, v);
             },
@@ -123,7 +134,7 @@ std::vector<Stage> StepPlan<Dim>::stages() {
                 auto hooks = hooks_at(Stage::density, who);
                 const FieldView solve = view("density solve", passes::density_access());
                 st.push_back(make_stage("density", who, [this, solve, hooks](std::size_t b) {
-                    const auto ctx = context(b);
+                    const auto ctx = candidate_context(b);
                     const auto t = passes::density_block<Dim, K>(
                         ctx, solve, s_.neighbours.search_radius(), s_.neighbours.dmax(), s_.hfact,
                         s_.h_tolerance);
@@ -132,6 +143,26 @@ std::vector<Stage> StepPlan<Dim>::stages() {
                     for (const auto& [run, v] : hooks)
                         run(ctx, v);
                 }));
+            }
+            // The interaction lists, once every neighbour's h is final: every
+            // later walk skips the candidates outside both supports.
+            {
+                const Access pairs{{Field::position, Field::smoothing_length},
+                                   {Field::position, Field::smoothing_length},
+                                   {}};
+                const FieldView v = view("interaction lists", pairs);
+                auto stage = make_stage(
+                    "interactions", {{"interaction lists", pairs}}, [this, v](std::size_t b) {
+                        std::array<const double*, Dim> x;
+                        for (int d = 0; d < Dim; ++d)
+                            x[d] = v.halo(Field::position, d);
+                        const auto active = candidate_context(b).active;
+                        if (active.empty()) return;
+                        s_.neighbours.compact(active.front(), active.back() + 1, x,
+                                              v.halo(Field::smoothing_length), s_.wrap);
+                    });
+                stage.precedes_own = true;
+                st.push_back(std::move(stage));
             }
             // One gradient walk for every term the effects ask for; none, no stage.
             {
@@ -227,7 +258,7 @@ bool StepPlan<Dim>::start() {
         [&](auto kernel) {
             tbb::parallel_for(std::size_t(0), active_.size(), [&](std::size_t b) {
                 limited[b] = passes::density_block<Dim, decltype(kernel)>(
-                                 context(b), solve, s_.neighbours.search_radius(),
+                                 candidate_context(b), solve, s_.neighbours.search_radius(),
                                  s_.neighbours.dmax(), s_.hfact, s_.h_tolerance)
                                  .h_limited;
             });
@@ -237,7 +268,7 @@ bool StepPlan<Dim>::start() {
     for (const auto& e : effects_)
         for (const auto& h : e.hooks)
             if (h.stage == physics::Stage::start)
-                h.run(context(active_.size()),
+                h.run(candidate_context(active_.size()),
                       FieldView(&s_.columns, h.access, e.name + " (start)"));
     return true;
 }
@@ -247,7 +278,7 @@ void StepPlan<Dim>::prepare() {
     for (const auto& e : effects_)
         for (const auto& h : e.hooks)
             if (h.stage == physics::Stage::prepare)
-                h.run(context(active_.size()),
+                h.run(candidate_context(active_.size()),
                       FieldView(&s_.columns, h.access, e.name + " (prepare)"));
 }
 

@@ -27,7 +27,7 @@ template <int Dim>
 struct StepState {
     Particles<Dim>& particles;
     const physics::FieldColumns& columns;
-    const NeighbourMaintenance<Dim>& neighbours;
+    NeighbourMaintenance<Dim>& neighbours; // compacted per block by the step
     const Integrator<Dim>& integrator;
     DiagnosticReducer<Dim>& diagnostics;
     const double& dt;
@@ -71,7 +71,10 @@ public:
     }
 
 private:
+    // Block b's context for walks after the interaction lists are compacted.
     physics::BlockContext<Dim> context(std::size_t b) const;
+    // The same with the candidate lists only (before and in the density solve).
+    physics::BlockContext<Dim> candidate_context(std::size_t b) const;
     Stage make_stage(std::string name, const std::vector<Participant>& who,
                      std::function<void(std::size_t)> body, bool global = false,
                      bool holds_back_all = true);

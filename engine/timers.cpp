@@ -16,6 +16,24 @@ void StageTimers::add(const std::string& stage, double busy_seconds) {
     it->second += busy_seconds;
 }
 
+void StageTimers::add_phase(const std::string& phase, double wall_seconds) {
+    auto [it, inserted] = phase_wall_.try_emplace(phase, 0.0);
+    if (inserted) order_.push_back(phase);
+    it->second += wall_seconds;
+}
+
+double StageTimers::phase_wall(const std::string& phase) const {
+    auto it = phase_wall_.find(phase);
+    return it == phase_wall_.end() ? 0.0 : it->second;
+}
+
+double StageTimers::total_phase_wall() const {
+    double t = 0;
+    for (const auto& [name, s] : phase_wall_)
+        t += s;
+    return t;
+}
+
 double StageTimers::busy(const std::string& stage) const {
     auto it = busy_.find(stage);
     return it == busy_.end() ? 0.0 : it->second;

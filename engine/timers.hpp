@@ -22,16 +22,28 @@ public:
     StageTimers();
     // steady_clock nanoseconds at construction: trace times are relative to it.
     std::int64_t origin_ns() const { return origin_ns_; }
-    // Busy time of a stage, in seconds summed over threads.
+    // Busy time of a graph stage, in seconds summed over threads.
     void add(const std::string& stage, double busy_seconds);
+    // Wall time of a phase the calling thread runs outside the graph (the
+    // neighbour rebuild, the drift); their parallel parts are not counted as
+    // busy on every thread, so serial time shows as what it is.
+    void add_phase(const std::string& phase, double wall_seconds);
     void add_step_wall(double seconds) { wall_ += seconds; }
     void record(TraceEvent e) {
         if (keep_events) events_.push_back(std::move(e));
     }
 
     const std::vector<std::string>& order() const { return order_; }
-    double busy(const std::string& stage) const;
-    double total_busy() const;
+    double busy(const std::string& stage) const; // 0 for a phase
+    double total_busy() const;                   // graph stages only
+    bool is_phase(const std::string& name) const { return phase_wall_.count(name) != 0; }
+    double phase_wall(const std::string& phase) const;
+    double total_phase_wall() const;
+    // The stage's share of wall time in seconds: busy / threads for a graph
+    // stage (its nodes spread over the threads), the measured wall for a phase.
+    double wall_seconds(const std::string& name, int threads) const {
+        return is_phase(name) ? phase_wall(name) : busy(name) / threads;
+    }
     double wall() const { return wall_; }
     const std::vector<TraceEvent>& events() const { return events_; }
 
@@ -39,7 +51,7 @@ public:
 
 private:
     std::vector<std::string> order_;
-    std::map<std::string, double> busy_;
+    std::map<std::string, double> busy_, phase_wall_;
     double wall_ = 0;
     std::int64_t origin_ns_ = 0;
     std::vector<TraceEvent> events_;

@@ -123,12 +123,22 @@ template <int Dim>
 struct BlockContext {
     std::size_t block = 0;
     std::span<const std::uint32_t> active; // particles of the block to update
-    const std::uint64_t* offset = nullptr; // CSR neighbour lists (sorted, self excluded)
+    const std::uint64_t* offset = nullptr; // CSR candidate lists (sorted, self excluded)
     const std::uint32_t* index = nullptr;
+    // Interaction lists: the candidates with r < R max(h_a, h_b), same
+    // offsets; null before the density solve (then neighbours = candidates).
+    const std::uint32_t* pair_index = nullptr;
+    const std::uint32_t* pair_count = nullptr;
     double dt = 0;   // the step being taken
     double time = 0; // the time the stage's values are for: the end of the step
     PeriodicWrap<Dim> wrap;
+    // Every b that may interact with i this step (walks after the density solve).
     std::span<const std::uint32_t> neighbours(std::size_t i) const {
+        if (pair_count) return {pair_index + offset[i], pair_count[i]};
+        return candidates(i);
+    }
+    // Every b within i's search radius (the density solve, while h moves).
+    std::span<const std::uint32_t> candidates(std::size_t i) const {
         return {index + offset[i], index + offset[i + 1]};
     }
 };

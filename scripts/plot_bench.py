@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Stacked bars of microseconds per particle per step, per stage, for each
-case of a bench_step CSV (size, threads, schedule).
+run of a bench_step CSV (case, size, threads, schedule).
 
 usage: plot_bench.py --csv bench/results_step.csv --out bench/results_step.png
 """
@@ -12,8 +12,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-STAGES = ["neighbours", "drift", "density", "gradients", "switches", "forces", "integrate",
-          "diagnostics"]
+STAGES = ["neighbours", "drift", "external", "external reduce", "density", "interactions",
+          "gradients", "switches", "forces", "reduce", "integrate", "diagnostics"]
 
 
 def main():
@@ -22,7 +22,8 @@ def main():
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     rows = list(csv.DictReader(open(a.csv)))
-    labels = [f"{r['n']}^3\n{r['threads']} thr\n{r['schedule']}" for r in rows]
+    labels = [f"{r.get('case', 'hydro')}\n{r['n']}^3\n{r['threads']} thr\n{r['schedule']}"
+              for r in rows]
     fig, ax = plt.subplots(figsize=(max(6, 1.1 * len(rows)), 4.5))
     bottom = [0.0] * len(rows)
     for st in STAGES:
@@ -38,7 +39,8 @@ def main():
     ax.set_xticks(range(len(rows)))
     ax.set_xticklabels(labels, fontsize=8)
     ax.set_ylabel("microseconds per particle per step")
-    ax.set_title("Whole hydro step, 3D periodic box (busy time / threads per stage)")
+    ax.set_title("Whole step, 3D periodic box (wall share per stage; see bench_step --help)",
+                 fontsize=10)
     ax.set_ylim(0, 1.35 * max(totals))  # room for the legend above the bars
     ax.legend(fontsize=7, ncol=5, loc="upper center")
     ax.grid(axis="y", alpha=0.3)

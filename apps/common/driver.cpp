@@ -194,38 +194,52 @@ double hfact_from(const CommonOptions& opt) {
 
 // --- timing table and trace -----------------------------------------------
 
+// steps: the steps this process took (a restarted run's timers start at zero).
 template <int Dim>
 nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int threads,
-                            bool print) {
+                            std::size_t steps, bool print) {
     const auto& t = sim.timers();
-    const double busy_total = t.total_busy();
     const double per = 1e6 / (static_cast<double>(sim.particles().size()) *
-                              static_cast<double>(std::max<std::size_t>(sim.steps(), 1)));
+                              static_cast<double>(std::max<std::size_t>(steps, 1)));
     nlohmann::json stages = nlohmann::json::array();
     std::ostringstream os;
     os << "\n"
-       << std::left << std::setw(14) << "stage" << std::right << std::setw(12) << "busy [s]"
-       << std::setw(9) << "share" << std::setw(14) << "us/part/step\n";
+       << std::left << std::setw(16) << "stage" << std::right << std::setw(11) << "busy [s]"
+       << std::setw(11) << "wall [s]" << std::setw(8) << "share" << std::setw(14)
+       << "us/part/step\n";
     for (const auto& name : t.order()) {
-        const double b = t.busy(name);
-        const double share = busy_total > 0 ? b / busy_total : 0;
-        // Busy seconds over the thread count: the stage's share of wall time.
-        const double us = b / threads * per;
-        os << std::left << std::setw(14) << name << std::right << std::fixed << std::setprecision(3)
-           << std::setw(12) << b << std::setw(8) << std::setprecision(1) << 100 * share << "%"
-           << std::setw(13) << std::setprecision(3) << us << "\n";
-        stages.push_back(
-            {{"stage", name}, {"busy_seconds", b}, {"share", share}, {"us_per_particle_step", us}});
+        const bool phase = t.is_phase(name);
+        const double w = t.wall_seconds(name, threads);
+        const double share = wall > 0 ? w / wall : 0;
+        std::ostringstream busy;
+        if (phase)
+            busy << "-";
+        else
+            busy << std::fixed << std::setprecision(3) << t.busy(name);
+        os << std::left << std::setw(16) << (phase ? name + " *" : name) << std::right
+           << std::setw(11) << busy.str() << std::fixed << std::setprecision(3) << std::setw(11)
+           << w << std::setw(7) << std::setprecision(1) << 100 * share << "%" << std::setw(13)
+           << std::setprecision(3) << w * per << "\n";
+        stages.push_back({{"stage", name},
+                          {"outside_graph", phase},
+                          {"busy_seconds", phase ? 0.0 : t.busy(name)},
+                          {"wall_seconds", w},
+                          {"share", share},
+                          {"us_per_particle_step", w * per}});
     }
-    const double idle = std::max(0.0, wall * threads - busy_total);
-    os << std::left << std::setw(14) << "idle+overhead" << std::right << std::setw(12)
+    // Thread-seconds the graph's nodes left unused while it ran.
+    const double idle = std::max(0.0, t.wall() * threads - t.total_busy());
+    os << std::left << std::setw(16) << "idle in graph" << std::right << std::setw(11)
        << std::setprecision(3) << idle << "\n"
-       << "wall " << std::setprecision(3) << wall << " s, " << sim.steps() << " steps, "
+       << "wall " << std::setprecision(3) << wall << " s, " << steps << " steps, "
        << sim.particles().size() << " particles, " << threads
-       << " threads: " << std::setprecision(3) << wall * per << " us per particle per step\n";
+       << " threads: " << std::setprecision(3) << wall * per << " us per particle per step\n"
+       << "(busy: thread-seconds in graph nodes; wall: busy / threads for a graph stage;\n"
+       << " * runs outside the graph on the calling thread with parallel parts: measured wall)\n";
     if (print) std::cout << os.str();
-    return {
-        {"stages", stages}, {"idle_thread_seconds", idle}, {"us_per_particle_step", wall * per}};
+    return {{"stages", stages},
+            {"graph_idle_thread_seconds", idle},
+            {"us_per_particle_step", wall * per}};
 }
 
 void write_trace(const std::string& path, const engine::StageTimers& timers) {
@@ -537,6 +551,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         summary["restarted_from"] = {
             {"file", opt_.restart}, {"step", sim.steps()}, {"time", sim.time()}};
     const auto t_start = clock::now();
+    const std::size_t first_step = sim.steps();
     auto last_progress = t_start;
     auto last_checkpoint = t_start;
     const std::string checkpoint_path = opt_.out + "/checkpoint.hdf5";
@@ -648,13 +663,19 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     result.wall_seconds = std::chrono::duration<double>(clock::now() - t_start).count();
     result.steps = sim.steps();
     // The graph time is what the table splits; prologue sweeps are in it too.
-    const double wall = sim.timers().wall() + sim.timers().busy("drift") / threads +
-                        sim.timers().busy("neighbours") / threads;
-    summary["timing"] = timing_table(sim, wall, threads, true);
+    const double wall = sim.timers().wall() + sim.timers().total_phase_wall();
+    summary["timing"] = timing_table(sim, wall, threads, sim.steps() - first_step, true);
     summary["wall_seconds"] = result.wall_seconds;
     summary["steps"] = sim.steps();
     summary["t_end"] = sim.time();
     summary["neighbour_rebuilds"] = sim.stats().rebuilds;
+    summary["graph_builds"] = sim.stats().graph_builds;
+    {
+        const auto& st = sim.stats();
+        summary["neighbour_rebuild_phases_seconds"] = {
+            {"sort", st.sort},   {"permute", st.permute}, {"tree", st.tree},  {"query", st.query},
+            {"merge", st.merge}, {"halos", st.halos},     {"graph", st.graph}};
+    }
     summary["density_evaluations_per_particle_step"] =
         static_cast<double>(sim.stats().density_evaluations) /
         (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
@@ -670,9 +691,12 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     return result;
 }
 
-template nlohmann::json timing_table<1>(const engine::Simulation<1>&, double, int, bool);
-template nlohmann::json timing_table<2>(const engine::Simulation<2>&, double, int, bool);
-template nlohmann::json timing_table<3>(const engine::Simulation<3>&, double, int, bool);
+template nlohmann::json timing_table<1>(const engine::Simulation<1>&, double, int, std::size_t,
+                                        bool);
+template nlohmann::json timing_table<2>(const engine::Simulation<2>&, double, int, std::size_t,
+                                        bool);
+template nlohmann::json timing_table<3>(const engine::Simulation<3>&, double, int, std::size_t,
+                                        bool);
 template void write_snapshot<1>(const std::string&, const engine::Simulation<1>&,
                                 const std::map<std::string, std::string>&);
 template void write_snapshot<2>(const std::string&, const engine::Simulation<2>&,

@@ -40,10 +40,11 @@ struct RunResult {
 };
 
 // Prints the per-stage table (busy seconds, share, microseconds per particle
-// per step) and returns it as JSON for summary.json.
+// per step over the `steps` this process took) and returns it as JSON for
+// summary.json.
 template <int Dim>
 nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int threads,
-                            bool print);
+                            std::size_t steps, bool print);
 
 // Chrome trace-event JSON (Perfetto, chrome://tracing): one event per node run.
 void write_trace(const std::string& path, const engine::StageTimers& timers);

@@ -324,8 +324,8 @@ TEST(MhdSimulation, BitwiseIdenticalForAnyThreadCountAndSchedule) {
     std::vector<std::string> stages;
     for (const auto& s : ref->graph().stages())
         stages.push_back(s.name);
-    EXPECT_EQ(stages, (std::vector<std::string>{"density", "gradients", "switches", "forces",
-                                                "integrate", "diagnostics"}));
+    EXPECT_EQ(stages, (std::vector<std::string>{"density", "interactions", "gradients", "switches",
+                                                "forces", "integrate", "diagnostics"}));
 }
 
 } // namespace

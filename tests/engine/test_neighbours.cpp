@@ -1,9 +1,12 @@
-// Neighbour lists agree with brute force (periodic included), and the
+// Neighbour lists agree with brute force and with the KD-tree reference
+// (periodic included), in any store order and for any thread count; the
+// interaction lists hold exactly the pairs inside either support; and the
 // classic lattice count: 57 within 2h for the cubic kernel at hfact 1.2.
 #include "engine/neighbours.hpp"
 #include "support/lattice.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <random>
 
@@ -47,6 +50,125 @@ TEST(Neighbours, MatchBruteForcePeriodicSubset2D) {
 TEST(Neighbours, MatchBruteForce1D) {
     expect_same_as_brute_force<1>({{0}, {1}, {true}}, 500, 5);
     expect_same_as_brute_force<1>({{0}, {1}, {false}}, 500, 6);
+}
+
+// A clumpy cloud sorted along the Morton curve, as the engine's store is:
+// radii spanning a factor 10 (dense clumps, sparse voids), so that lists are
+// far from symmetric in the directed sense and leaves hold mixed radii.
+TEST(Neighbours, ChunkTreeMatchesKdTreeAndBruteForceOnASortedClumpyCloud) {
+    const engine::Box<3> box{{-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, {true, true, true}};
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    std::normal_distribution<double> clump(0.0, 0.03);
+    const std::size_t n = 4000;
+    engine::Particles<3> p(n, {engine::Field::position, engine::Field::smoothing_length});
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool dense = i % 2 == 0; // half the particles in a clump at the origin
+        for (int d = 0; d < 3; ++d) {
+            double v = dense ? clump(rng) : u(rng);
+            v -= std::floor(v + 0.5); // into [-0.5, 0.5)
+            p.col(engine::Field::position, d)[i] = v;
+        }
+        p.col(engine::Field::smoothing_length)[i] = dense ? 0.006 : 0.06;
+    }
+    // The maintenance sorts the store, builds with the chunk tree and keeps
+    // the search radii it used.
+    engine::NeighbourMaintenance<3> nm(box, 2.0, 0.15, 64);
+    nm.rebuild(p);
+    std::array<const double*, 3> x;
+    for (int d = 0; d < 3; ++d)
+        x[d] = nm.build_positions()[d].data();
+    const auto kd = engine::kdtree_neighbours<3>(box, x, nm.search_radii().data(), n);
+    const auto brute = engine::brute_force_neighbours<3>(box, x, nm.search_radii().data(), n);
+    ASSERT_EQ(nm.lists().offset, brute.offset);
+    ASSERT_EQ(nm.lists().index, brute.index);
+    ASSERT_EQ(kd.index, brute.index);
+    EXPECT_GT(nm.lists().total(), 20 * n);
+}
+
+TEST(Neighbours, SameListsForAnyThreadCount) {
+    const engine::Box<3> box{{0, 0, 0}, {1, 1, 1}, {true, false, true}};
+    std::mt19937_64 rng(12);
+    std::uniform_real_distribution<double> u(0, 1), rr(0.02, 0.1);
+    const std::size_t n = 6000;
+    std::array<std::vector<double>, 3> x;
+    for (auto& c : x) {
+        c.resize(n);
+        for (auto& v : c)
+            v = u(rng);
+    }
+    std::vector<double> radius(n);
+    for (auto& r : radius)
+        r = rr(rng);
+    const std::array<const double*, 3> ptr{x[0].data(), x[1].data(), x[2].data()};
+    engine::NeighbourLists one, two;
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        one = engine::NeighbourSearch<3>(box).build(ptr, radius.data(), n);
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        engine::NeighbourSearch<3> search(box);
+        search.build(ptr, radius.data(), n, two); // into reused storage, twice
+        search.build(ptr, radius.data(), n, two);
+    }
+    EXPECT_EQ(one.offset, two.offset);
+    EXPECT_EQ(one.index, two.index);
+}
+
+// After a step, each particle's interaction list is its candidate list
+// less exactly the pairs outside both kernel supports, in the same order.
+TEST(Neighbours, InteractionListsKeepExactlyThePairsInsideEitherSupport) {
+    engine::Scene<3> scene;
+    scene.box = testing_support::unit_box();
+    scene.eos = engine::Adiabatic{5.0 / 3.0};
+    scene.numerics.skin = 0.3; // many candidates outside both supports
+    auto ic = testing_support::cubic_lattice(12, 1.0, 1.2);
+    testing_support::perturb_velocities(ic, 0.5, 3);
+    engine::Simulation<3> sim(scene, std::move(ic));
+    sim.initialise();
+    sim.step(1.0);
+    const auto& nm = sim.neighbour_maintenance();
+    const auto& p = sim.particles();
+    const double* h = p.col(engine::Field::smoothing_length);
+    std::size_t dropped = 0, kept = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        std::vector<std::uint32_t> expected;
+        for (auto j : nm.lists().of(i)) {
+            double r2 = 0;
+            for (int d = 0; d < 3; ++d) {
+                double dx =
+                    p.col(engine::Field::position, d)[i] - p.col(engine::Field::position, d)[j];
+                dx -= std::round(dx);
+                r2 += dx * dx;
+            }
+            const double support = 2.0 * std::max(h[i], h[j]);
+            if (r2 < support * support)
+                expected.push_back(j);
+            else
+                ++dropped;
+        }
+        const std::uint32_t* got = nm.interaction_index() + nm.lists().offset[i];
+        ASSERT_EQ(std::vector<std::uint32_t>(got, got + nm.interaction_count()[i]), expected)
+            << "particle " << i;
+        kept += expected.size();
+    }
+    // The test means something: with skin 0.3 about half the candidates are outside.
+    EXPECT_GT(dropped, kept / 4);
+    // Every later walk of block b waits for block b's compaction.
+    const auto& stages = sim.graph().stages();
+    const auto at = [&](const std::string& name) {
+        return static_cast<std::size_t>(
+            std::find_if(stages.begin(), stages.end(),
+                         [&](const auto& s) { return s.name == name; }) -
+            stages.begin());
+    };
+    for (std::size_t b = 0; b < sim.block_count(); ++b) {
+        const auto before = sim.graph().predecessors(at("forces"), b);
+        EXPECT_NE(std::find(before.begin(), before.end(), std::pair{at("interactions"), b}),
+                  before.end())
+            << "block " << b;
+    }
 }
 
 TEST(Neighbours, ListsAreSymmetricAndSorted) {

@@ -183,7 +183,8 @@ TEST(Simulation, HydroSceneAllocatesOnlyHydroFieldsAndRunsHydroStages) {
     std::vector<std::string> stages;
     for (const auto& s : sim.graph().stages())
         stages.push_back(s.name);
-    EXPECT_EQ(stages, (std::vector<std::string>{"density", "forces", "integrate", "diagnostics"}));
+    EXPECT_EQ(stages, (std::vector<std::string>{"density", "interactions", "forces", "integrate",
+                                                "diagnostics"}));
 }
 
 TEST(Simulation, IsothermalSceneCarriesNoInternalEnergy) {
