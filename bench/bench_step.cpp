@@ -3,7 +3,7 @@
 // size, thread count and schedule. Prints a table and writes CSV.
 //   hydro: constant alpha, no conduction, subsonic stirring (lists reused);
 //   mhd:   Cullen-Dehnen viscosity, Tricco-Price resistivity, cleaning, a
-//          uniform field (beta about 1) and supersonic stirring, so that the
+//          uniform field (beta about 1) and Mach 10 stirring, so that the
 //          lists are rebuilt every step (the turbulence regime).
 //
 //   bench_step --cases hydro,mhd --sizes 32,64 --threads 1,2 --steps 10 --csv bench/step.csv
@@ -71,7 +71,7 @@ Result measure(const std::string& case_name, int n, int threads, engine::Schedul
         scene.mhd = engine::MhdConfig{}; // tp13, cleaning
     }
     engine::Simulation<3> sim(scene,
-                              mhd ? stirred_lattice(n, 5.0, 1.0) : stirred_lattice(n, 0.1, 0));
+                              mhd ? stirred_lattice(n, 10.0, 1.0) : stirred_lattice(n, 0.1, 0));
     sim.set_schedule(schedule);
     sim.initialise();
     sim.step(1.0); // warm up: first steps settle h and the lists

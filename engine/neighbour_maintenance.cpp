@@ -31,8 +31,10 @@ std::uint64_t morton_key(const std::array<std::uint32_t, Dim>& c) {
     return key;
 }
 
+// Into `order`, with `key` as scratch (both kept by the caller between sorts).
 template <int Dim>
-std::vector<std::uint32_t> morton_order(const Particles<Dim>& p, const Box<Dim>& box) {
+void morton_order(const Particles<Dim>& p, const Box<Dim>& box, std::vector<std::uint64_t>& key,
+                  std::vector<std::uint32_t>& order) {
     const std::size_t n = p.size();
     std::array<double, Dim> lo, span;
     for (int d = 0; d < Dim; ++d) {
@@ -43,7 +45,7 @@ std::vector<std::uint32_t> morton_order(const Particles<Dim>& p, const Box<Dim>&
     }
     constexpr int bits = Dim == 1 ? 63 : Dim == 2 ? 31 : 21;
     const double scale = std::ldexp(1.0, std::min(bits, 31)) - 1.0;
-    std::vector<std::uint64_t> key(n);
+    key.resize(n);
     const auto pos = p.columns(Field::position);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         std::array<std::uint32_t, Dim> c;
@@ -53,14 +55,13 @@ std::vector<std::uint32_t> morton_order(const Particles<Dim>& p, const Box<Dim>&
         }
         key[i] = Dim == 1 ? c[0] : morton_key<Dim>(c);
     });
-    std::vector<std::uint32_t> order(n);
+    order.resize(n);
     std::iota(order.begin(), order.end(), 0u);
     const auto& ids = p.ids();
     // A total order (ties by id), so the parallel sort's result is unique.
     tbb::parallel_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
         return key[a] != key[b] ? key[a] < key[b] : ids[a] < ids[b];
     });
-    return order;
 }
 
 template <int Dim>
@@ -91,7 +92,8 @@ template <int Dim>
 void NeighbourMaintenance<Dim>::rebuild(Particles<Dim>& p) {
     const std::size_t n = p.size();
     auto t0 = std::chrono::steady_clock::now();
-    const auto order = morton_order(p, box_);
+    morton_order(p, box_, sort_key_, sort_order_);
+    const auto& order = sort_order_;
     profile_.sort = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     p.permute(order);
@@ -136,11 +138,10 @@ void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
     search_.build(x, search_radius_.data(), n, lists_, &profile_.search_phases);
     profile_.search = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    // Until compacted, a particle interacts with all its candidates.
-    interaction_index_ = lists_.index;
-    interaction_count_.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-        interaction_count_[i] = static_cast<std::uint32_t>(lists_.count(i));
+    // Filled by compact() in each step before any walk reads it (the graph
+    // orders every later stage after it); empty until then, not a copy.
+    interaction_index_.resize(lists_.index.size());
+    interaction_count_.assign(n, 0);
 
     // Halo of each block: the blocks holding its particles' neighbours.
     const std::size_t nb = block_count(n);

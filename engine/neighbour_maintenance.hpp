@@ -59,7 +59,8 @@ public:
     void compact(std::size_t first, std::size_t last, const std::array<const double*, Dim>& x,
                  const double* h, const physics::PeriodicWrap<Dim>& wrap);
     // Interaction list of particle i: interaction_index() + lists().offset[i],
-    // interaction_count()[i] entries, sorted. Valid after compact() for i.
+    // interaction_count()[i] entries, sorted. Valid after compact() for i
+    // (empty after a rebuild until then).
     const std::uint32_t* interaction_index() const { return interaction_index_.data(); }
     const std::uint32_t* interaction_count() const { return interaction_count_.data(); }
     const RebuildProfile& last_profile() const { return profile_; }
@@ -79,6 +80,8 @@ private:
     NeighbourSearch<Dim> search_;
     NeighbourLists lists_;
     std::vector<std::uint32_t> interaction_index_, interaction_count_;
+    std::vector<std::uint64_t> sort_key_; // scratch kept between rebuilds
+    std::vector<std::uint32_t> sort_order_;
     BlockHalos halos_;
     std::vector<double> search_radius_;
     std::array<std::vector<double>, Dim> x_build_;
