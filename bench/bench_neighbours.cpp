@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
         "bench_neighbours: wall microseconds per particle of each neighbour rebuild phase"};
     std::vector<int> sizes = {32, 64}, thread_counts = {1, 2};
     int repeats = 5;
-    double skin = 0.15;
+    double skin = 0.3; // the engine default
     app.add_option("--sizes", sizes, "lattice sizes n (n^3 particles)")->delimiter(',');
     app.add_option("--threads", thread_counts, "thread counts")->delimiter(',');
     app.add_option("--repeats", repeats, "timed rebuilds per case (median reported)")

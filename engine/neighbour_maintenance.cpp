@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -99,8 +100,16 @@ void NeighbourMaintenance<Dim>::rebuild(Particles<Dim>& p) {
     p.permute(order);
     search_radius_.resize(n);
     const double* h = p.col(Field::smoothing_length);
-    for (std::size_t i = 0; i < n; ++i)
-        search_radius_[i] = kernel_radius_ * h[i] * (1.0 + skin_);
+    // A periodic box must be longer than twice every search radius: in a
+    // small box the skin shrinks to fit (the kernel support itself must fit,
+    // or the search refuses the box).
+    double fit = std::numeric_limits<double>::infinity();
+    for (int d = 0; d < Dim; ++d)
+        if (box_.periodic[d]) fit = std::min(fit, 0.5 * box_.length(d) * (1.0 - 1e-9));
+    for (std::size_t i = 0; i < n; ++i) {
+        const double support = kernel_radius_ * h[i];
+        search_radius_[i] = std::max(support, std::min(support * (1.0 + skin_), fit));
+    }
     for (int d = 0; d < Dim; ++d) {
         const double* x = p.col(Field::position, d);
         x_build_[d].assign(x, x + n);

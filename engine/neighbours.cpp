@@ -371,12 +371,14 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                 for (std::size_t c = 0; c < nn; ++c) {
                     double g2 = 0;
                     for (int d = 0; d < Dim; ++d) {
-                        const double gap =
-                            std::fabs(wrap.apply(xi[d] - near_centre[d][c], d)) - near_half[d][c];
-                        g2 += gap > 0 ? gap * gap : 0.0;
+                        // max, not a branch: branch-free without AVX too
+                        const double gap = std::max(
+                            std::fabs(wrap.apply(xi[d] - near_centre[d][c], d)) - near_half[d][c],
+                            0.0);
+                        g2 += gap * gap;
                     }
                     const double reach = std::max(ri, near_rmax[c]);
-                    hit[c] = g2 < reach * reach ? 1 : 0;
+                    hit[c] = static_cast<std::int64_t>(g2 < reach * reach);
                 }
                 for (std::size_t c = 0; c < nn; ++c) {
                     if (!hit[c]) continue;
@@ -398,7 +400,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                             r2 += dx * dx;
                         }
                         const double rr = std::max(ri, rj[k]);
-                        keep[k] = r2 < rr * rr ? 1 : 0;
+                        keep[k] = static_cast<std::int64_t>(r2 < rr * rr);
                     }
                     if (i >= j0 && i < j0 + nj) keep[i - j0] = 0;
                     std::size_t pos = out.size();

@@ -55,7 +55,7 @@ struct NumericsConfig {
     double courant = 0.3;
     double force_factor = 0.25;
     double beta = 2.0;          // quadratic viscosity term
-    double skin = 0.15;         // neighbour search radius = R h (1 + skin)
+    double skin = 0.3;          // neighbour search radius = R h (1 + skin); see --skin
     std::size_t block_size = 0; // 0: chosen from N, never from the thread count
 };
 

@@ -105,6 +105,10 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
                    "particles per graph block (0: chosen from N, independent of threads)")
         ->check(int_range(0, 1000000000))
         ->capture_default_str();
+    add_bounded(app, "--skin", opt.skin,
+                "neighbour skin: lists hold every b within R h (1 + skin); a larger skin "
+                "rebuilds less often and costs only the density solve more",
+                0.0, 2.0);
     app.add_flag("--quiet", opt.quiet, "no progress line");
     app.add_flag("--no-plot", opt.no_plot, "skip the PNG plots");
     app.add_flag("--no-snapshots", opt.no_snapshots, "write no HDF5 snapshots");
@@ -184,6 +188,7 @@ engine::NumericsConfig numerics_from(const CommonOptions& opt) {
     num.force_factor = opt.force_factor;
     num.beta = opt.beta;
     num.block_size = opt.block_size;
+    num.skin = opt.skin;
     return num;
 }
 

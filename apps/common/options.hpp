@@ -41,6 +41,7 @@ struct CommonOptions {
     double alpha_u = 1.0;                      // the constant switch's alpha_u; 0 turns it off
     double alpha_u_min = 0.0, alpha_u_max = 1.0;
     std::size_t block_size = 0;
+    double skin = 0.3; // neighbour search radius R h (1 + skin)
     bool quiet = false;
     bool no_plot = false;
     bool no_snapshots = false;
