@@ -23,15 +23,22 @@ double cd10_sign_ratio(std::size_t i, std::span<const std::uint32_t> nbr,
     const double hi = h[i], hinv = 1.0 / hi;
     const double rmax2 = K::radius * K::radius * hi * hi;
     auto sign = [](double s) { return s > 0 ? 1.0 : s < 0 ? -1.0 : 0.0; };
-    double s = sign(div_v[i]) * m[i] * K::template shape<Dim>(0.0);
-    for (const std::uint32_t j : nbr) {
+    // A masked vector loop: pairs outside h_i's support add an exact zero.
+    double sum = 0;
+    const std::uint32_t* nb = nbr.data();
+    const std::size_t nn = nbr.size();
+#pragma omp simd reduction(+ : sum)
+    for (std::size_t k = 0; k < nn; ++k) {
+        const std::uint32_t j = nb[k];
         double r2 = 0;
         for (int d = 0; d < Dim; ++d) {
             const double dx = wrap.apply(x[d][i] - x[d][j], d);
             r2 += dx * dx;
         }
-        if (r2 < rmax2) s += sign(div_v[j]) * m[j] * K::template shape<Dim>(std::sqrt(r2) * hinv);
+        const double w = K::template shape<Dim>(std::sqrt(r2) * hinv);
+        sum += r2 < rmax2 ? sign(div_v[j]) * m[j] * w : 0.0;
     }
+    const double s = sign(div_v[i]) * m[i] * K::template shape<Dim>(0.0) + sum;
     return s * K::template norm<Dim>() * ipow<Dim>(hinv) / rho_i;
 }
 
