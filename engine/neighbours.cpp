@@ -15,6 +15,17 @@
 namespace engine {
 namespace {
 
+// Seconds since the last call (or construction): one phase of a search.
+struct Lap {
+    std::chrono::steady_clock::time_point t = std::chrono::steady_clock::now();
+    double operator()() {
+        const auto now = std::chrono::steady_clock::now();
+        const double s = std::chrono::duration<double>(now - t).count();
+        t = now;
+        return s;
+    }
+};
+
 template <int Dim>
 struct SoaCloud {
     std::array<const double*, Dim> x;
@@ -133,13 +144,7 @@ void for_each_image(const Box<Dim>& box, const double* p, double r, Fn&& fn) {
 template <int Dim>
 NeighbourLists kdtree_neighbours(const Box<Dim>& box, const std::array<const double*, Dim>& x,
                                  const double* radius, std::size_t n, SearchProfile* profile) {
-    using clock = std::chrono::steady_clock;
-    auto lap = [t = clock::now()]() mutable {
-        const auto now = clock::now();
-        const double s = std::chrono::duration<double>(now - t).count();
-        t = now;
-        return s;
-    };
+    Lap lap;
     SearchProfile times;
     check_box(box, radius, n);
     SoaCloud<Dim> cloud{x, n};
@@ -313,13 +318,7 @@ template <int Dim>
 void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const double* radius,
                                  std::size_t n, NeighbourLists& lists,
                                  SearchProfile* profile) const {
-    using clock = std::chrono::steady_clock;
-    auto lap = [t = clock::now()]() mutable {
-        const auto now = clock::now();
-        const double s = std::chrono::duration<double>(now - t).count();
-        t = now;
-        return s;
-    };
+    Lap lap;
     SearchProfile times;
     check_box(box_, radius, n);
     lists.offset.assign(n + 1, 0);

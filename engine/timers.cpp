@@ -4,6 +4,28 @@
 #include <chrono>
 
 namespace engine {
+namespace {
+
+double seconds_of(const std::map<std::string, double>& m, const std::string& name) {
+    const auto it = m.find(name);
+    return it == m.end() ? 0.0 : it->second;
+}
+
+double total_of(const std::map<std::string, double>& m) {
+    double t = 0;
+    for (const auto& [name, s] : m)
+        t += s;
+    return t;
+}
+
+} // namespace
+
+void StageTimers::accumulate(std::map<std::string, double>& m, const std::string& name,
+                             double seconds) {
+    auto [it, inserted] = m.try_emplace(name, 0.0);
+    if (inserted) order_.push_back(name);
+    it->second += seconds;
+}
 
 StageTimers::StageTimers()
     : origin_ns_(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -11,39 +33,27 @@ StageTimers::StageTimers()
                      .count()) {}
 
 void StageTimers::add(const std::string& stage, double busy_seconds) {
-    auto [it, inserted] = busy_.try_emplace(stage, 0.0);
-    if (inserted) order_.push_back(stage);
-    it->second += busy_seconds;
+    accumulate(busy_, stage, busy_seconds);
 }
 
 void StageTimers::add_phase(const std::string& phase, double wall_seconds) {
-    auto [it, inserted] = phase_wall_.try_emplace(phase, 0.0);
-    if (inserted) order_.push_back(phase);
-    it->second += wall_seconds;
+    accumulate(phase_wall_, phase, wall_seconds);
 }
 
 double StageTimers::phase_wall(const std::string& phase) const {
-    auto it = phase_wall_.find(phase);
-    return it == phase_wall_.end() ? 0.0 : it->second;
+    return seconds_of(phase_wall_, phase);
 }
 
 double StageTimers::total_phase_wall() const {
-    double t = 0;
-    for (const auto& [name, s] : phase_wall_)
-        t += s;
-    return t;
+    return total_of(phase_wall_);
 }
 
 double StageTimers::busy(const std::string& stage) const {
-    auto it = busy_.find(stage);
-    return it == busy_.end() ? 0.0 : it->second;
+    return seconds_of(busy_, stage);
 }
 
 double StageTimers::total_busy() const {
-    double t = 0;
-    for (const auto& [name, s] : busy_)
-        t += s;
-    return t;
+    return total_of(busy_);
 }
 
 } // namespace engine

@@ -50,6 +50,8 @@ public:
     bool keep_events = false;
 
 private:
+    void accumulate(std::map<std::string, double>& m, const std::string& name, double seconds);
+
     std::vector<std::string> order_;
     std::map<std::string, double> busy_, phase_wall_;
     double wall_ = 0;

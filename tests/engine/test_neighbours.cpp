@@ -12,6 +12,24 @@
 
 namespace {
 
+// n points uniform in the unit cube (each coordinate column drawn in turn),
+// then n search radii uniform in [rmin, rmax).
+std::pair<std::array<std::vector<double>, 3>, std::vector<double>>
+uniform_unit_cloud(std::size_t n, double rmin, double rmax, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1), rr(rmin, rmax);
+    std::array<std::vector<double>, 3> x;
+    for (auto& c : x) {
+        c.resize(n);
+        for (auto& v : c)
+            v = u(rng);
+    }
+    std::vector<double> radius(n);
+    for (auto& r : radius)
+        r = rr(rng);
+    return {std::move(x), std::move(radius)};
+}
+
 template <int Dim>
 void expect_same_as_brute_force(const engine::Box<Dim>& box, std::size_t n, unsigned seed) {
     std::mt19937_64 rng(seed);
@@ -88,18 +106,8 @@ TEST(Neighbours, ChunkTreeMatchesKdTreeAndBruteForceOnASortedClumpyCloud) {
 
 TEST(Neighbours, SameListsForAnyThreadCount) {
     const engine::Box<3> box{{0, 0, 0}, {1, 1, 1}, {true, false, true}};
-    std::mt19937_64 rng(12);
-    std::uniform_real_distribution<double> u(0, 1), rr(0.02, 0.1);
     const std::size_t n = 6000;
-    std::array<std::vector<double>, 3> x;
-    for (auto& c : x) {
-        c.resize(n);
-        for (auto& v : c)
-            v = u(rng);
-    }
-    std::vector<double> radius(n);
-    for (auto& r : radius)
-        r = rr(rng);
+    auto [x, radius] = uniform_unit_cloud(n, 0.02, 0.1, 12);
     const std::array<const double*, 3> ptr{x[0].data(), x[1].data(), x[2].data()};
     engine::NeighbourLists one, two;
     {
@@ -173,18 +181,8 @@ TEST(Neighbours, InteractionListsKeepExactlyThePairsInsideEitherSupport) {
 
 TEST(Neighbours, ListsAreSymmetricAndSorted) {
     const engine::Box<3> box{{0, 0, 0}, {1, 1, 1}, {true, false, true}};
-    std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> u(0, 1), rr(0.03, 0.15);
     const std::size_t n = 2000;
-    std::array<std::vector<double>, 3> x;
-    for (auto& c : x) {
-        c.resize(n);
-        for (auto& v : c)
-            v = u(rng);
-    }
-    std::vector<double> radius(n);
-    for (auto& r : radius)
-        r = rr(rng);
+    auto [x, radius] = uniform_unit_cloud(n, 0.03, 0.15, 7);
     const auto lists = engine::NeighbourSearch<3>(box).build(
         {x[0].data(), x[1].data(), x[2].data()}, radius.data(), n);
     for (std::size_t i = 0; i < n; ++i) {
