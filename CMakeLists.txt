@@ -47,7 +47,8 @@ target_link_libraries(spmhd_physics INTERFACE Eigen3::Eigen)
 # engine/: particle store, neighbours, step graph, timestepping, scene.
 add_library(spmhd_engine engine/neighbours.cpp engine/neighbour_maintenance.cpp engine/step_graph.cpp
             engine/timers.cpp engine/checks.cpp engine/integrator.cpp engine/diagnostics.cpp
-            engine/scene_effects.cpp engine/step_plan.cpp engine/simulation.cpp engine/audit.cpp)
+            engine/scene_effects.cpp engine/step_plan.cpp engine/simulation.cpp engine/audit.cpp
+            engine/separation.cpp)
 target_include_directories(spmhd_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spmhd_engine PUBLIC spmhd_physics TBB::tbb)
 
@@ -59,7 +60,7 @@ target_link_libraries(spmhd_io PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohman
 # apps/common: the run driver shared by the thin apps (sits above engine and io).
 add_library(spmhd_driver apps/common/driver.cpp apps/common/app_main.cpp apps/common/checkpoint.cpp
             apps/common/tube.cpp apps/common/mhd_options.cpp apps/common/validators.cpp
-            apps/common/config_check.cpp apps/common/checks.cpp)
+            apps/common/config_check.cpp apps/common/checks.cpp apps/common/stability.cpp)
 target_include_directories(spmhd_driver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spmhd_driver PUBLIC spmhd_engine spmhd_io)
 target_compile_definitions(spmhd_driver PRIVATE SPMHD_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
@@ -80,6 +81,10 @@ spmhd_app(sph-alfven-wave spmhd_alfven apps/alfven_wave/alfven_wave.cpp)
 spmhd_app(sph-orszag-tang spmhd_orszag_tang apps/orszag_tang/orszag_tang.cpp)
 spmhd_app(sph-kelvin-helmholtz spmhd_kelvin_helmholtz apps/kelvin_helmholtz/kelvin_helmholtz.cpp)
 spmhd_app(sph-turbulence spmhd_turbulence apps/turbulence/turbulence.cpp)
+# The stability suite's own cases (docs/results/stability.md).
+spmhd_app(sph-sedov spmhd_sedov apps/sedov/sedov.cpp)
+spmhd_app(sph-noh spmhd_noh apps/noh/noh.cpp)
+spmhd_app(sph-gresho spmhd_gresho apps/gresho/gresho.cpp)
 # Any problem from an initial-conditions file (a snapshot of any app is one).
 spmhd_app(sph-run spmhd_run apps/run/initial_conditions.cpp)
 

@@ -23,7 +23,7 @@ struct EngineState {
 
     double time = 0, dt = 0, dt_next = 0;
     std::uint64_t steps = 0;
-    std::uint64_t rebuilds = 0, density_evaluations = 0, reruns = 0;
+    std::uint64_t rebuilds = 0, density_evaluations = 0, reruns = 0, bisections = 0;
     int velocity_components = 0;
     std::vector<std::int64_t> ids;
     Named columns;             // "<field>.<component>", e.g. "velocity.1"

@@ -30,7 +30,9 @@ inline Access density_access() {
 
 struct DensityTally {
     std::size_t evaluations = 0;
-    bool h_limited = false; // some h wanted more than the lists hold: rebuild and rerun
+    std::size_t bisections = 0; // solves where Newton-Raphson gave way to bisection
+    long unconverged = -1;      // the first particle whose solve failed, or -1
+    bool h_limited = false;     // some h wanted more than the lists hold: rebuild and rerun
 };
 
 // rho, Omega and h by Newton-Raphson; h_max keeps each solve inside its list
@@ -62,6 +64,9 @@ DensityTally density_block(const BlockContext<Dim>& ctx, const FieldView& v,
         rho[i] = res.rho;
         omega[i] = res.omega;
         tally.evaluations += static_cast<std::size_t>(res.evaluations);
+        tally.bisections += res.bisected ? 1 : 0;
+        if (!res.converged && !res.h_limited && tally.unconverged < 0)
+            tally.unconverged = static_cast<long>(i);
         tally.h_limited |= res.h_limited;
     }
     return tally;

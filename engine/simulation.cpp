@@ -171,6 +171,17 @@ void Simulation<Dim>::run_graph() {
         record_timings();
         plan_.check_errors(steps_, time_);
         stats_.density_evaluations += plan_.density_evaluations();
+        stats_.bisections += plan_.density_bisections();
+        if (const long i = plan_.density_unconverged(); i >= 0) {
+            const double h = p_.col(Field::smoothing_length)[i];
+            throw NumericalError(
+                "the smoothing-length iteration did not converge for particle "
+                "id " +
+                std::to_string(p_.ids()[static_cast<std::size_t>(i)]) + " at step " +
+                std::to_string(steps_) + " (h = " + std::to_string(h) + ", " +
+                std::to_string(neighbours_.lists().count(static_cast<std::size_t>(i))) +
+                " candidate neighbours)");
+        }
         if (!plan_.h_limited()) break;
         if (attempt >= 8)
             throw NumericalError("smoothing lengths keep outgrowing the neighbour lists at step " +
@@ -254,6 +265,7 @@ EngineState Simulation<Dim>::save_state() const {
     s.rebuilds = stats_.rebuilds;
     s.density_evaluations = stats_.density_evaluations;
     s.reruns = stats_.reruns;
+    s.bisections = stats_.bisections;
     s.velocity_components = p_.velocity_components();
     s.ids = p_.ids();
     p_.allocated().for_each([&](Field f) {
@@ -328,6 +340,7 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
     stats_.rebuilds = s.rebuilds;
     stats_.density_evaluations = s.density_evaluations;
     stats_.reruns = s.reruns;
+    stats_.bisections = s.bisections;
 }
 
 template class Simulation<1>;

@@ -35,6 +35,7 @@ struct StepStats {
     std::size_t graph_builds = 0;        // rebuilds whose block halos changed (a new task graph)
     std::size_t density_evaluations = 0; // kernel-sum passes, summed over particles
     std::size_t reruns = 0;              // steps repeated because h outgrew the lists
+    std::size_t bisections = 0;          // h solves where Newton-Raphson gave way to bisection
     // Wall seconds of the rebuild phases, summed over rebuilds.
     double sort = 0, permute = 0, tree = 0, query = 0, merge = 0, halos = 0, graph = 0;
 };

@@ -32,6 +32,8 @@ void StepPlan<Dim>::set_blocks(std::size_t blocks, std::size_t block_size, std::
     std::iota(all_.begin(), all_.end(), 0u);
     block_dt_.assign(blocks, 0);
     block_h_limited_.assign(blocks, 0);
+    block_bisections_.assign(blocks, 0);
+    block_unconverged_.assign(blocks, -1);
     block_evals_.assign(blocks, 0);
 }
 
@@ -139,6 +141,8 @@ std::vector<Stage> StepPlan<Dim>::stages() {
                         ctx, solve, s_.neighbours.search_radius(), s_.neighbours.dmax(), s_.hfact,
                         s_.h_tolerance);
                     block_evals_[b] = t.evaluations;
+                    block_bisections_[b] = t.bisections;
+                    block_unconverged_[b] = t.unconverged;
                     block_h_limited_[b] = t.h_limited;
                     for (const auto& [run, v] : hooks)
                         run(ctx, v);
@@ -313,6 +317,18 @@ bool StepPlan<Dim>::h_limited() const {
 template <int Dim>
 std::size_t StepPlan<Dim>::density_evaluations() const {
     return std::accumulate(block_evals_.begin(), block_evals_.end(), std::size_t(0));
+}
+
+template <int Dim>
+std::size_t StepPlan<Dim>::density_bisections() const {
+    return std::accumulate(block_bisections_.begin(), block_bisections_.end(), std::size_t(0));
+}
+
+template <int Dim>
+long StepPlan<Dim>::density_unconverged() const {
+    for (const long i : block_unconverged_)
+        if (i >= 0) return i;
+    return -1;
 }
 
 template class StepPlan<1>;

@@ -64,6 +64,10 @@ public:
     double min_dt() const;
     bool h_limited() const;
     std::size_t density_evaluations() const;
+    // Solves of the last run that fell back to bisection, and the first
+    // particle (block order) whose solve did not converge, or -1.
+    std::size_t density_bisections() const;
+    long density_unconverged() const;
     // Everyone who takes part in each stage, with their declarations
     // (for the dead-work audit and the stage table).
     const std::vector<std::pair<std::string, std::vector<Participant>>>& participants() const {
@@ -91,6 +95,8 @@ private:
     std::vector<double> block_dt_;
     std::vector<char> block_h_limited_;
     std::vector<std::size_t> block_evals_;
+    std::vector<std::size_t> block_bisections_;
+    std::vector<long> block_unconverged_;
 };
 
 extern template class StepPlan<1>;

@@ -31,6 +31,7 @@ struct DensityResult {
     double h = 0, rho = 0, omega = 1;
     int evaluations = 0;
     bool converged = false;
+    bool bisected = false;  // Newton-Raphson failed and the bisection fallback ran
     bool h_limited = false; // the solution wanted h > h_max: the list must grow
 };
 
@@ -118,13 +119,28 @@ DensityResult solve_density(std::size_t i, const std::uint32_t* nbr, std::size_t
         h = h_new;
     }
     if (!res.converged && !res.h_limited) {
-        // Bisection on a bracket [lo, hi] with f(lo) > 0 > f(hi).
+        // Bisection on a bracket [lo, hi] with f(lo) > 0 > f(hi). As h -> 0
+        // only the self term is left, f -> m (hfact^d - W(0) h^d) / h^d > 0,
+        // so the lower end is found within 60 halvings unless the inputs are
+        // broken (NaN): then the solve fails and the caller stops the run,
+        // naming the particle.
+        res.bisected = true;
         double lo = h, hi = h;
-        while (f_of(lo, rho, drho) < 0)
-            lo *= 0.5, ++res.evaluations;
+        for (int halvings = 0; !(f_of(lo, rho, drho) >= 0); ++halvings, lo *= 0.5) {
+            ++res.evaluations;
+            if (halvings == 60) {
+                res.h = h;
+                return res; // converged = false
+            }
+        }
         while (f_of(hi, rho, drho) > 0 && hi < p.h_max)
             hi = std::fmin(hi * 1.5, p.h_max), ++res.evaluations;
-        if (f_of(hi, rho, drho) > 0) res.h_limited = true;
+        const double f_hi = f_of(hi, rho, drho);
+        if (f_hi > 0) res.h_limited = true;
+        if (!(f_hi > 0) && !(f_hi <= 0)) { // NaN: no bracket to bisect
+            res.h = h;
+            return res;
+        }
         while (!res.h_limited && hi - lo > p.tolerance * lo) {
             const double mid = 0.5 * (lo + hi);
             (f_of(mid, rho, drho) > 0 ? lo : hi) = mid;

@@ -87,6 +87,7 @@ public:
                                         std::string(group_name) + "/" + name + " is missing");
         return *d;
     }
+    bool has(const std::string& name) const { return g_.find(name) != nullptr; }
     double number(const std::string& name) const {
         const auto& d = get(name);
         if (d.values.size() != 1)
@@ -149,6 +150,7 @@ void write_checkpoint(const std::string& path, const engine::Simulation<Dim>& si
     add_integer(g, "rebuilds", static_cast<std::int64_t>(s.rebuilds));
     add_integer(g, "density_evaluations", static_cast<std::int64_t>(s.density_evaluations));
     add_integer(g, "reruns", static_cast<std::int64_t>(s.reruns));
+    add_integer(g, "bisections", static_cast<std::int64_t>(s.bisections));
     add_integer(g, "velocity_components", s.velocity_components);
     g.datasets.push_back({"ids", 1, {}, s.ids});
     add_named(g, "field.", s.columns);
@@ -168,6 +170,8 @@ void write_checkpoint(const std::string& path, const engine::Simulation<Dim>& si
     g.datasets.push_back({"run.column_times", 1, run.column_times, {}});
     for (const auto& [name, values] : run.columns)
         g.datasets.push_back({"run.column." + name, 1, values, {}});
+    for (const auto& [name, values] : run.stability)
+        g.datasets.push_back({"run.stability." + name, 1, values, {}});
     snap.groups.push_back(std::move(g));
     io::write_snapshot(path, snap);
 }
@@ -183,6 +187,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     s.rebuilds = static_cast<std::uint64_t>(r.integer("rebuilds"));
     s.density_evaluations = static_cast<std::uint64_t>(r.integer("density_evaluations"));
     s.reruns = static_cast<std::uint64_t>(r.integer("reruns"));
+    // Checkpoints written before the count existed continue from zero.
+    s.bisections = r.has("bisections") ? static_cast<std::uint64_t>(r.integer("bisections")) : 0;
     s.velocity_components = static_cast<int>(r.integer("velocity_components"));
     s.ids = r.get("ids").ids;
     s.columns = r.named("field.");
@@ -202,6 +208,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     run.next_output = r.number("run.next_output");
     run.column_times = r.get("run.column_times").values;
     run.columns = r.named("run.column.");
+    run.stability = r.named("run.stability."); // empty in older checkpoints: starts afresh
     return cp;
 }
 

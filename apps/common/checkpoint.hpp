@@ -30,6 +30,8 @@ struct RunState {
     // App columns of energy.csv per step: (times, values), exact.
     std::vector<std::pair<std::string, std::vector<double>>> columns;
     std::vector<double> column_times;
+    // The stability monitor's running extremes (apps/common/stability.hpp).
+    std::vector<std::pair<std::string, std::vector<double>>> stability;
 };
 
 struct Checkpoint {

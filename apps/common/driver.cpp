@@ -1,5 +1,8 @@
 #include "apps/common/driver.hpp"
 
+#include "apps/common/stability.hpp"
+#include "engine/checks.hpp"
+
 #include "apps/common/checkpoint.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "engine/audit.hpp"
@@ -22,6 +25,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -133,6 +137,11 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
     app.add_option("--max-steps", opt.max_steps,
                    "stop after this many steps in all (restarts included), with a checkpoint; 0: "
                    "no limit")
+        ->capture_default_str();
+    app.add_option("--divb-limit", opt.divb_limit,
+                   "MHD scenes: stop the run (exit 3, last good snapshot kept) when the mean "
+                   "h|div B|/|B| exceeds this; 0: never")
+        ->check(finite_range(0.0, 1e300))
         ->capture_default_str();
     app.add_flag("--overwrite", opt.overwrite,
                  "replace the files of another run already in --out (they are removed first)");
@@ -426,6 +435,15 @@ void prepare_folder(const CommonOptions& opt, bool continuing) {
 
 // --- the run loop ---------------------------------------------------------
 
+namespace {
+template <int Dim>
+bool all_finite(const engine::Particles<Dim>& p) {
+    std::vector<std::uint32_t> all(p.size());
+    std::iota(all.begin(), all.end(), 0u);
+    return !engine::first_non_finite(p, p.allocated(), all).found();
+}
+} // namespace
+
 template <int Dim>
 std::vector<std::pair<double, double>> Run<Dim>::history(const std::string& column) const {
     for (const auto& c : columns_)
@@ -512,7 +530,11 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         std::cout.flush();
         throw Described{dead.empty() ? exit_ok : 1};
     }
+    if (!sim.scene().mhd && opt_.divb_limit != CommonOptions{}.divb_limit)
+        throw std::invalid_argument("--divb-limit needs an MHD scene (this one has no magnetic "
+                                    "field)");
     const int threads = engine::active_threads();
+    StabilityMonitor<Dim> monitor(opt_.divb_limit);
     int snap_index = 0;
     double next_out = std::min(opt_.dt_out, opt_.t_end);
     std::uint64_t keep_rows = 0;
@@ -523,6 +545,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
             throw std::invalid_argument("--restart: " + opt_.restart + " is a checkpoint of " +
                                         cp.run.app + ", not of " + app_);
         sim.restore_state(cp.engine);
+        monitor.restore(cp.run.stability, sim);
         snap_index = cp.run.snapshot_index;
         next_out = cp.run.next_output;
         keep_rows = cp.run.energy_rows;
@@ -584,6 +607,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         state.column_times = column_times_;
         for (const auto& c : columns_)
             state.columns.emplace_back(c.name, c.values);
+        state.stability = monitor.save();
         write_checkpoint(checkpoint_path, sim, parameters_, state);
         last_checkpoint = clock::now();
     };
@@ -594,6 +618,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
             open_energy_csv(sim, keep_rows, (checkpoint_in / "energy.csv").string());
         } else {
             sim.initialise();
+            monitor.start(sim);
             open_energy_csv(sim, 0, "");
             log_row(sim);
             output();
@@ -612,6 +637,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
             }
             sim.step(next_out - sim.time());
             log_row(sim);
+            monitor.after_step(sim); // before the output: a runaway state is not written
             if (sim.time() >= next_out - eps) {
                 output();
                 next_out = std::min(next_out + opt_.dt_out, opt_.t_end);
@@ -665,6 +691,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         std::cerr << "error: " << e.what() << "\n(" << snap_index << " snapshots written)\n";
     }
     energy_.reset();
+    summary["stability"] = monitor.report(sim, all_finite(sim.particles()));
     result.wall_seconds = std::chrono::duration<double>(clock::now() - t_start).count();
     result.steps = sim.steps();
     // The graph time is what the table splits; prologue sweeps are in it too.

@@ -22,7 +22,7 @@ set_tests_properties(sph_brio_wu_cli PROPERTIES TIMEOUT 300)
 # Bad input in every app exits 2 with a message naming the flag, key or file
 # (tests/apps/test_bad_input.sh); one test per app so that ctest -j runs them together.
 foreach(app sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz
-            sph-turbulence)
+            sph-turbulence sph-sedov sph-noh sph-gresho)
   add_test(NAME bad_input_${app}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    ${CMAKE_CURRENT_BINARY_DIR}/bad-input-${app} ${app})
@@ -68,3 +68,18 @@ set_tests_properties(restart_bitwise PROPERTIES TIMEOUT 600)
 add_test(NAME plot_turbulence
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_turbulence.py)
 set_tests_properties(plot_turbulence PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+
+# The stability suite's cases at CI size (issue 12): Sedov, Noh, Gresho and the
+# div B guard rail; scripts/stability_suite.sh runs the apps and writes the table.
+spmhd_test(test_stability test_stability.cpp)
+target_link_libraries(test_stability PRIVATE spmhd_sedov spmhd_noh spmhd_gresho)
+add_test(NAME guard_rails COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_guard_rails.sh
+                                  $<TARGET_FILE:sph-orszag-tang> ${CMAKE_CURRENT_BINARY_DIR}/guard-rails)
+set_tests_properties(guard_rails PROPERTIES TIMEOUT 120)
+# The suite's runner on two of its cases: runs the apps, reads their stability
+# records, writes the table and exits 0 only when every check holds.
+add_test(NAME stability_suite_script
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/stability_suite.py
+                 --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --out ${CMAKE_CURRENT_BINARY_DIR}/stability-suite
+                 --only noh gresho-cd10 --report ${CMAKE_CURRENT_BINARY_DIR}/stability-suite.md)
+set_tests_properties(stability_suite_script PROPERTIES TIMEOUT 300)

@@ -43,7 +43,8 @@ expect_ok() { # expect_ok APP args...: exit 0
   [ $rc -eq 0 ] || fail "$app $*: exit $rc, want 0: $out"
 }
 
-apps="sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz sph-turbulence"
+apps="sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz sph-turbulence
+      sph-sedov sph-noh sph-gresho"
 mhd_apps="sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang"
 
 for app in $apps; do
@@ -203,6 +204,19 @@ expect_error sph-turbulence "--drive-rms;;not a finite number" --drive-rms nan
 expect_error sph-turbulence "--drive-update: 0 is not in [0.0001, 1]" --drive-update 0
 expect_error sph-turbulence "--drive-seed: -1 is not in [0," --drive-seed -1
 expect_ok sph-turbulence --n 8 --mhd off --describe --out "$work/turb-hydro"
+# The stability cases and the div B guard rail.
+expect_error sph-sod "--divb-limit needs an MHD scene" --divb-limit 0.5
+expect_error sph-orszag-tang "--divb-limit;;not a finite number" --divb-limit nan
+expect_error sph-orszag-tang "--divb-limit: -1 is not in [0," --divb-limit -1
+expect_error sph-sedov "--n: 25 is not allowed;;even" --n 25
+expect_error sph-sedov "--plasma-beta 100;;--mhd" --plasma-beta 100
+expect_error sph-sedov "--energy: 0 is not in (0, 1e10]" --energy 0
+expect_error sph-sedov "--n 10000;;memory" --n 10000
+expect_error sph-noh "--n: 5 is too small" --n 5
+expect_error sph-noh "--resistivity-switch pm05;;--mhd" --resistivity-switch pm05
+expect_error sph-gresho "--n: 8 is too small" --n 8
+expect_ok sph-sedov --mhd --plasma-beta 1e10 --describe --out "$work/sedov-mhd"
+expect_ok sph-noh --mhd --describe --out "$work/noh-mhd"
 
 echo "test_bad_input: $cases cases, $failures failures"
 [ $failures -eq 0 ]

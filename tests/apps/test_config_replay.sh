@@ -67,6 +67,9 @@ replay kelvin-helmholtz sph-kelvin-helmholtz --n 16 --t-end 0.02 --dt-out 0.01
 replay kelvin-helmholtz-mhd sph-kelvin-helmholtz --n 16 --t-end 0.02 --dt-out 0.01 --mhd --bx 0.2
 replay turbulence sph-turbulence --n 8 --t-end 0.1 --dt-out 0.05
 replay turbulence-hydro sph-turbulence --n 8 --t-end 0.1 --dt-out 0.05 --mhd off
+replay sedov sph-sedov --n 12 --t-end 0.005 --dt-out 0.0025 --mhd
+replay noh sph-noh --n 16 --t-end 0.02 --dt-out 0.01
+replay gresho sph-gresho --n 16 --t-end 0.02 --dt-out 0.01 --viscosity-switch tp
 
 # The Ryu-Jones case times are recorded, not the generic defaults.
 grep -qx 't-end=0.03' "$work/ryu-jones-1/config.toml" && grep -qx 'dt-out=0.0075' "$work/ryu-jones-1/config.toml" \

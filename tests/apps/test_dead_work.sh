@@ -36,5 +36,10 @@ check sph-turbulence --n 8 --mhd off
 for v in const mm97 cd10 tp; do check sph-turbulence --n 8 --viscosity-switch "$v"; done
 for r in const pm05 tp13; do check sph-turbulence --n 8 --resistivity-switch "$r"; done
 check sph-turbulence --n 8 --no-cleaning
+for app in sph-sedov sph-noh; do
+  check $app --n 16
+  for r in const pm05 tp13; do check $app --n 16 --mhd --resistivity-switch "$r"; done
+done
+for v in const mm97 cd10 tp; do check sph-gresho --n 16 --viscosity-switch "$v"; done
 echo "test_dead_work: $runs scenes audited, $failures with dead work"
 [ $failures -eq 0 ]

@@ -28,6 +28,9 @@ cases=(
   "kh-mhd|sph-kelvin-helmholtz|--n 24 --mhd --bx 0.1"
   "turbulence|sph-turbulence|--n 10"
   "turbulence-hydro|sph-turbulence|--n 8 --mhd off --viscosity-switch mm97 --drive-update 0.01"
+  "sedov-mhd|sph-sedov|--n 12 --mhd"
+  "noh|sph-noh|--n 20 --viscosity-switch cd10"
+  "gresho|sph-gresho|--n 16"
 )
 for c in "${cases[@]}"; do
   IFS='|' read -r name app flags <<< "$c"
@@ -46,6 +49,10 @@ for c in "${cases[@]}"; do
   steps_of() { "$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" "$1"; }
   steps=$(steps_of "$d/split/summary.json"); want=$(steps_of "$d/straight/summary.json")
   [ "$steps" = "$want" ] && [ "$steps" -gt 10 ] || fail "$name: the restarted run ended at step $steps, not $want"
+  # The stability record spans the restart (the checkpoint carries it).
+  stability_of() { "$py" -c "import json,sys; print(json.dumps(json.load(open(sys.argv[1]))['stability'], sort_keys=True))" "$1"; }
+  [ "$(stability_of "$d/split/summary.json")" = "$(stability_of "$d/straight/summary.json")" ] \
+    || fail "$name: the stability record differs after the restart: $(stability_of "$d/split/summary.json") vs $(stability_of "$d/straight/summary.json")"
   echo "$name: 20 steps straight = 10 + restart + 10, bitwise"
 done
 

@@ -1,0 +1,119 @@
+#include "apps/common/stability.hpp"
+
+#include "engine/checks.hpp"
+#include "engine/separation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace apps {
+
+template <int Dim>
+void StabilityMonitor<Dim>::start(const engine::Simulation<Dim>& sim) {
+    // Driving and body forces inject energy the "total" column does not count.
+    conservative_ = !sim.scene().driving && !sim.scene().body_force &&
+                    sim.diagnostics().has("total") && sim.diagnostics()["total"] != 0;
+    energy0_ = conservative_ ? sim.diagnostics()["total"] : 0;
+    energy_drift_ = 0;
+    divb_mean_max_ = divb_max_max_ = 0;
+    min_separation_ = -1;
+    sample(sim);
+}
+
+template <int Dim>
+void StabilityMonitor<Dim>::sample(const engine::Simulation<Dim>& sim) {
+    const auto& d = sim.diagnostics();
+    if (conservative_)
+        energy_drift_ =
+            std::max(energy_drift_, std::fabs(d["total"] - energy0_) / std::fabs(energy0_));
+    if (d.has("divb_error_mean")) {
+        divb_mean_max_ = std::max(divb_mean_max_, d["divb_error_mean"]);
+        divb_max_max_ = std::max(divb_max_max_, d["divb_error_max"]);
+    }
+    const auto c = engine::closest_pair(sim);
+    if (c.id_a >= 0 && (min_separation_ < 0 || c.ratio < min_separation_)) {
+        min_separation_ = c.ratio;
+        min_separation_time_ = sim.time();
+        min_separation_ids_[0] = static_cast<double>(c.id_a);
+        min_separation_ids_[1] = static_cast<double>(c.id_b);
+    }
+}
+
+template <int Dim>
+void StabilityMonitor<Dim>::after_step(const engine::Simulation<Dim>& sim) {
+    sample(sim);
+    const auto& d = sim.diagnostics();
+    if (divb_limit_ > 0 && d.has("divb_error_mean") && !(d["divb_error_mean"] <= divb_limit_)) {
+        std::ostringstream os;
+        os << "the div B error ran away: mean h|div B|/|B| = " << d["divb_error_mean"] << " (max "
+           << d["divb_error_max"] << ") at step " << sim.steps() << " (t = " << sim.time()
+           << ") is above --divb-limit " << divb_limit_;
+        throw engine::NumericalError(os.str());
+    }
+}
+
+template <int Dim>
+nlohmann::json StabilityMonitor<Dim>::report(const engine::Simulation<Dim>& sim,
+                                             bool finite) const {
+    const auto& st = sim.stats();
+    nlohmann::json r = {{"finite", finite},
+                        {"h_bisections", st.bisections},
+                        {"h_reruns", st.reruns},
+                        {"steps", sim.steps()}};
+    if (conservative_) r["energy_drift"] = energy_drift_;
+    if (sim.diagnostics().has("divb_error_mean")) {
+        r["divb_error_mean_max"] = divb_mean_max_;
+        r["divb_error_max_max"] = divb_max_max_;
+        r["divb_limit"] = divb_limit_;
+    }
+    if (min_separation_ >= 0)
+        r["min_separation"] = {{"over_local_spacing", min_separation_},
+                               {"time", min_separation_time_},
+                               {"ids",
+                                {static_cast<std::int64_t>(min_separation_ids_[0]),
+                                 static_cast<std::int64_t>(min_separation_ids_[1])}}};
+    return r;
+}
+
+template <int Dim>
+std::vector<std::pair<std::string, std::vector<double>>> StabilityMonitor<Dim>::save() const {
+    return {
+        {"conservative", {conservative_ ? 1.0 : 0.0}},
+        {"energy", {energy0_, energy_drift_}},
+        {"divb", {divb_mean_max_, divb_max_max_}},
+        {"separation",
+         {min_separation_, min_separation_time_, min_separation_ids_[0], min_separation_ids_[1]}}};
+}
+
+template <int Dim>
+void StabilityMonitor<Dim>::restore(
+    const std::vector<std::pair<std::string, std::vector<double>>>& saved,
+    const engine::Simulation<Dim>& sim) {
+    auto find = [&](const std::string& name, std::size_t size) -> const std::vector<double>* {
+        for (const auto& [n, v] : saved)
+            if (n == name && v.size() == size) return &v;
+        return nullptr;
+    };
+    const auto *c = find("conservative", 1), *e = find("energy", 2), *d = find("divb", 2),
+               *s = find("separation", 4);
+    if (!c || !e || !d || !s) { // an older checkpoint: the record starts here
+        start(sim);
+        return;
+    }
+    conservative_ = (*c)[0] != 0;
+    energy0_ = (*e)[0];
+    energy_drift_ = (*e)[1];
+    divb_mean_max_ = (*d)[0];
+    divb_max_max_ = (*d)[1];
+    min_separation_ = (*s)[0];
+    min_separation_time_ = (*s)[1];
+    min_separation_ids_[0] = (*s)[2];
+    min_separation_ids_[1] = (*s)[3];
+}
+
+template class StabilityMonitor<1>;
+template class StabilityMonitor<2>;
+template class StabilityMonitor<3>;
+
+} // namespace apps

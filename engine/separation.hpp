@@ -1,0 +1,34 @@
+// The closest pair of particles relative to their local spacing: the pairing
+// (clumping) check of the stability suite. A lattice gives 1 in 1D and close
+// to 1 in 2D and 3D; particles that pair (the cubic spline at high neighbour
+// number, Dehnen & Aly 2012) drive it towards 0.
+//
+//   const auto c = engine::closest_pair(sim);    // after a step
+//   if (c.ratio < 0.3) std::printf("ids %lld and %lld pair\n", c.id_a, c.id_b);
+#pragma once
+
+#include "engine/simulation.hpp"
+
+#include <cstdint>
+#include <limits>
+
+namespace engine {
+
+struct ClosestPair {
+    // min over interacting pairs of r_ab / s_ab, with the local spacing
+    // s_ab = (s_a + s_b) / 2 and s = h / hfact = (m / rho)^(1/d).
+    double ratio = std::numeric_limits<double>::infinity();
+    std::int64_t id_a = -1, id_b = -1; // id_a < id_b; -1 when no pair interacts
+};
+
+// Over the interaction lists of the last step (the same positions and h the
+// forces used). The minimum is exact, so any thread count gives the same
+// answer; ties go to the lower ids.
+template <int Dim>
+ClosestPair closest_pair(const Simulation<Dim>& sim);
+
+extern template ClosestPair closest_pair<1>(const Simulation<1>&);
+extern template ClosestPair closest_pair<2>(const Simulation<2>&);
+extern template ClosestPair closest_pair<3>(const Simulation<3>&);
+
+} // namespace engine

@@ -1,0 +1,173 @@
+#!/usr/bin/python3
+"""Run the stability suite and write its table (issue "Hard cases stay numerically stable").
+
+Usage:
+    scripts/stability_suite.py [--out DIR] [--large] [--only NAME ...]
+                               [--report docs/results/stability.md] [--bin build/bin]
+
+Each case is an app run from the command line at its default (CI) size, or
+its larger variant with --large. The checks every case shares come from the
+run's summary.json "stability" record (apps/common/stability.hpp): the run
+finished with finite values, the h iteration's bisection fallbacks and
+reruns, the energy drift, the div B error (MHD), and the closest pair over
+the local spacing; each against the bound written in CASES below. The case's
+own accuracy figure comes from summary.json "diagnostics". Runs whose
+summary.json exists with the same command are not rerun (delete DIR to
+redo). Exits 1 when a check fails, naming it and by how much.
+"""
+
+import argparse
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+
+# Bounds every case shares unless it says otherwise (the reasons are in
+# tests/apps/test_stability.cpp): energy drift 1 %, mean h|div B|/|B| 0.1,
+# closest pair above a third of the local spacing (a lattice gives 1).
+DEFAULT_BOUNDS = {"energy_drift": 1e-2, "divb_error_mean_max": 0.1, "min_separation": 1.0 / 3.0}
+
+# name, app, flags, larger-variant flags, accuracy figure (diagnostics key,
+# what it is compared against), extra bounds.
+CASES = [
+    ("sedov", "sph-sedov", "", "--n 64",
+     ("shock_radius_error_over_h0", "|R - R_sedov| / h0, similarity solution"), {}),
+    ("sedov-weak-field", "sph-sedov", "--mhd --plasma-beta 1e10", "--n 64",
+     ("shock_radius_error_over_h0", "|R - R_sedov| / h0, beta 1e10"), {}),
+    ("noh", "sph-noh", "", "--n 200",
+     ("post_shock_density_error", "|rho_post / 16 - 1|"), {}),
+    ("noh-weak-field", "sph-noh", "--mhd --plasma-beta 1e10", "--n 200",
+     ("post_shock_density_error", "|rho_post / 16 - 1|, beta 1e10"), {}),
+    ("ryu-jones-1a", "sph-ryu-jones", "--case 1a", "--case 1a --n 1600", None, {}),
+    ("gresho-const", "sph-gresho", "--viscosity-switch const", "--n 128",
+     ("l1_vphi", "L1(v_phi), stationary profile"), {"energy_drift": 1e-3}),
+    ("gresho-mm97", "sph-gresho", "--viscosity-switch mm97", "--n 128",
+     ("l1_vphi", "L1(v_phi), stationary profile"), {"energy_drift": 1e-3}),
+    ("gresho-cd10", "sph-gresho", "--viscosity-switch cd10", "--n 128",
+     ("l1_vphi", "L1(v_phi), stationary profile"), {"energy_drift": 1e-3}),
+    ("gresho-tp", "sph-gresho", "--viscosity-switch tp", "--n 128",
+     ("l1_vphi", "L1(v_phi), stationary profile"), {"energy_drift": 1e-3}),
+    ("orszag-tang-t2", "sph-orszag-tang", "--n 64 --t-end 2 --dt-out 0.5", "--n 128 --t-end 2 --dt-out 0.5",
+     None, {}),
+    ("kelvin-helmholtz-t3", "sph-kelvin-helmholtz", "--n 64 --t-end 3 --dt-out 0.5",
+     "--n 128 --t-end 3 --dt-out 0.5", None, {}),
+]
+
+
+def run_case(bindir, out, name, app, flags, threads):
+    folder = os.path.join(out, name)
+    cmd = [os.path.join(bindir, app)] + shlex.split(flags) + [
+        "--out", folder, "--quiet", "--no-snapshots", "--overwrite"]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    stamp = os.path.join(folder, "suite_command.txt")
+    summary = os.path.join(folder, "summary.json")
+    if os.path.exists(summary) and os.path.exists(stamp) and open(stamp).read() == " ".join(cmd):
+        return json.load(open(summary)), True
+    print(f"  running {name}: {' '.join(cmd[1:])}", flush=True)
+    t0 = time.time()
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if not os.path.exists(summary):
+        raise SystemExit(f"stability_suite.py: {name}: {app} wrote no summary.json "
+                         f"(exit {proc.returncode}):\n{proc.stdout[-2000:]}")
+    with open(stamp, "w") as f:
+        f.write(" ".join(cmd))
+    s = json.load(open(summary))
+    print(f"    exit {proc.returncode}, {time.time() - t0:.1f} s", flush=True)
+    return s, False
+
+
+def checks(s, bounds):
+    """[(check, value, bound, ok)] for one run."""
+    st = s.get("stability", {})
+    out = [("status", s["status"], "ok", s["status"] == "ok"),
+           ("finite", st.get("finite"), True, st.get("finite") is True)]
+    if "energy_drift" in st:
+        out.append(("energy_drift", st["energy_drift"], bounds["energy_drift"],
+                    st["energy_drift"] < bounds["energy_drift"]))
+    if "divb_error_mean_max" in st:
+        out.append(("divb_error_mean_max", st["divb_error_mean_max"],
+                    bounds["divb_error_mean_max"],
+                    st["divb_error_mean_max"] < bounds["divb_error_mean_max"]))
+    if "min_separation" in st:
+        v = st["min_separation"]["over_local_spacing"]
+        out.append(("min_separation", v, bounds["min_separation"], v > bounds["min_separation"]))
+    return out
+
+
+def fmt(x):
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return str(x)
+    if isinstance(x, int):
+        return str(x)
+    return f"{x:.3g}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default="out/stability")
+    ap.add_argument("--bin", default="build/bin")
+    ap.add_argument("--large", action="store_true", help="the larger variant of every case")
+    ap.add_argument("--only", nargs="*", default=None, help="case names to run")
+    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--report", default=None, help="write the Markdown table here")
+    a = ap.parse_args()
+    names = [c[0] for c in CASES]
+    for n in a.only or []:
+        if n not in names:
+            raise SystemExit(f"stability_suite.py: --only: unknown case '{n}' (cases: {', '.join(names)})")
+    rows, failures = [], []
+    for name, app, flags, large, figure, extra in CASES:
+        if a.only and name not in a.only:
+            continue
+        full = (flags + " " + large).strip() if a.large else flags
+        s, cached = run_case(a.bin, a.out, name, app, full, a.threads)
+        bounds = dict(DEFAULT_BOUNDS, **extra)
+        result = checks(s, bounds)
+        bad = [c for c in result if not c[3]]
+        for c in bad:
+            failures.append(f"{name}: {c[0]} = {fmt(c[1])} (bound {fmt(c[2])})")
+        st = s.get("stability", {})
+        acc = ""
+        if figure and figure[0] in s.get("diagnostics", {}):
+            acc = f"{fmt(s['diagnostics'][figure[0]])} ({figure[1]})"
+        rows.append({
+            "case": name, "command": f"{app} {full}".strip(), "particles": s["particles"],
+            "steps": s["steps"], "wall": s["wall_seconds"], "verdict": "stable" if not bad else
+            ("failed" if s["status"] != "ok" or not st.get("finite") else "degraded"),
+            "energy": st.get("energy_drift"), "divb": st.get("divb_error_mean_max"),
+            "divb_max": st.get("divb_error_max_max"),
+            "sep": st.get("min_separation", {}).get("over_local_spacing"),
+            "bisect": st.get("h_bisections"), "reruns": st.get("h_reruns"), "accuracy": acc,
+            "bad": "; ".join(f"{c[0]} {fmt(c[1])} vs {fmt(c[2])}" for c in bad)})
+    header = ("| case | verdict | particles | steps | wall [s] | energy drift | mean / max h\\|div B\\|/\\|B\\| "
+              "| min sep / spacing | h bisections / reruns | accuracy figure |")
+    lines = [header, "|" + "---|" * 10]
+    for r in rows:
+        divb = "-" if r["divb"] is None else f"{fmt(r['divb'])} / {fmt(r['divb_max'])}"
+        verdict = r["verdict"] + (f" ({r['bad']})" if r["bad"] else "")
+        lines.append(f"| {r['case']} | {verdict} | {r['particles']} | {r['steps']} | {r['wall']:.1f} "
+                     f"| {fmt(r['energy']) if r['energy'] is not None else '-'} | {divb} "
+                     f"| {fmt(r['sep'])} | {r['bisect']} / {r['reruns']} | {r['accuracy'] or '-'} |")
+    table = "\n".join(lines)
+    print(table)
+    if a.report:
+        commands = "\n".join(f"    {r['case']}: {r['command']}" for r in rows)
+        with open(a.report, "w") as f:
+            f.write("# Stability suite\n\n"
+                    "Regenerate with `scripts/stability_suite.py --report docs/results/stability.md`"
+                    " (add `--large` for the larger variants). Bounds: energy drift "
+                    f"{DEFAULT_BOUNDS['energy_drift']:g} (Gresho 1e-3), mean h|div B|/|B| "
+                    f"{DEFAULT_BOUNDS['divb_error_mean_max']:g}, closest pair over the local "
+                    "spacing above 1/3; reasons in tests/apps/test_stability.cpp.\n\n"
+                    + table + "\n\nCommands:\n\n" + commands + "\n")
+    if failures:
+        print("stability_suite.py: checks failed:\n  " + "\n  ".join(failures))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,215 @@
+// The stability suite (issue "Hard cases stay numerically stable"): each hard
+// case at its CI size, with the checks every case shares (finite, h solves
+// converge, energy, pairing) and the case's own accuracy figure. Every bound
+// says where it comes from; a failed check names itself and the value.
+#include "apps/common/stability.hpp"
+#include "apps/gresho/gresho.hpp"
+#include "apps/noh/noh.hpp"
+#include "apps/sedov/sedov.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+namespace {
+
+using engine::Field;
+
+template <int Dim>
+nlohmann::json run_to(engine::Simulation<Dim>& sim, double t_end, double divb_limit = 1.0) {
+    apps::StabilityMonitor<Dim> monitor(divb_limit);
+    sim.initialise();
+    monitor.start(sim);
+    while (sim.time() < t_end * (1 - 1e-12)) {
+        sim.step(t_end - sim.time());
+        monitor.after_step(sim);
+    }
+    return monitor.report(sim, true);
+}
+
+// The checks every case shares, with the bounds the issue asks for.
+void expect_common_checks(const nlohmann::json& r, double energy_bound, const std::string& name) {
+    std::printf("%s: %s\n", name.c_str(), r.dump().c_str());
+    // The h iteration converged every step (a failure stops the run), and no
+    // h outgrew the lists so often that the step had to be rerun each time.
+    EXPECT_LT(r["h_reruns"].get<double>(), 0.05 * r["steps"].get<double>() + 1)
+        << name << ": h outgrew the neighbour lists in too many steps";
+    if (r.contains("energy_drift")) {
+        EXPECT_LT(r["energy_drift"].get<double>(), energy_bound)
+            << name << ": total energy drifted by " << r["energy_drift"];
+    }
+    // Pairing: particles closer than a third of their local spacing have
+    // clumped (a lattice gives 1; shocks compress the spacing, and h with it).
+    EXPECT_GT(r["min_separation"]["over_local_spacing"].get<double>(), 1.0 / 3.0)
+        << name << ": particles " << r["min_separation"]["ids"]
+        << " pair at t = " << r["min_separation"]["time"];
+}
+
+engine::Scene<3> sedov_scene() {
+    engine::Scene<3> scene;
+    scene.box = apps::sedov::box();
+    scene.eos = engine::Adiabatic{apps::sedov::gamma};
+    scene.viscosity = engine::ViscosityCD10{{0.0, 1.0, 0.1}};
+    return scene;
+}
+
+apps::sedov::BlastFigures sedov_run(int n, nlohmann::json* report) {
+    apps::sedov::SedovConfig cfg;
+    cfg.n = n;
+    engine::Simulation<3> sim(sedov_scene(), apps::sedov::make_blast(cfg, 1.2));
+    *report = run_to(sim, 0.05);
+    return apps::sedov::measure(sim.particles(), sim.time(), cfg);
+}
+
+// Sedov-Taylor at 16^3 and 24^3 to t = 0.05 (R = 0.347: 5.5 and 8 spacings).
+TEST(StabilitySuite, SedovBlastFollowsTheSimilaritySolution) {
+    nlohmann::json r16, r24;
+    const auto f16 = sedov_run(16, &r16);
+    const auto f24 = sedov_run(24, &r24);
+    // Energy: the KDK scheme conserves E to the timestep error; 1 % over a
+    // blast whose dt varies by 10x.
+    expect_common_checks(r16, 1e-2, "sedov 16^3");
+    expect_common_checks(r24, 1e-2, "sedov 24^3");
+    for (const auto& [n, f] : {std::pair{16, f16}, std::pair{24, f24}}) {
+        const double h0 = 1.2 / n;
+        std::printf("sedov %d^3: R = %.4f (exact %.4f, off %.2f h0), peak rho %.3f\n", n,
+                    f.shock_radius, f.shock_radius_exact,
+                    std::fabs(f.shock_radius - f.shock_radius_exact) / h0, f.peak_density);
+        // The SPH shock is spread over about two smoothing lengths: its peak
+        // lies within 2 h0 of the similarity solution's front.
+        EXPECT_LT(std::fabs(f.shock_radius - f.shock_radius_exact), 2 * h0) << n << "^3";
+        // Above the strong-shock jump 4 (by more than 10 %) the shell rings.
+        EXPECT_LT(f.peak_density, 1.1 * apps::sedov::density_jump) << n << "^3";
+        EXPECT_GT(f.peak_density, 1.0) << n << "^3: no compression behind the front";
+    }
+    // The shell is about h thick at these resolutions, so the peak is smoothed
+    // well below 4 (1.7 at 24^3, 2.1 at 48^3); it must rise as h shrinks.
+    EXPECT_GT(f24.peak_density, f16.peak_density);
+}
+
+// The weak-field variant: beta = 1e10 (B ~ 4e-8) must not change the blast,
+// and the tp13 switch and cleaning must keep the div B error small.
+TEST(StabilitySuite, SedovBlastInAWeakFieldStaysCleanAndUnchanged) {
+    apps::sedov::SedovConfig cfg;
+    cfg.n = 24;
+    cfg.bx = std::sqrt(2 * cfg.p0 / 1e10);
+    auto scene = sedov_scene();
+    scene.mhd = engine::MhdConfig{};
+    engine::Simulation<3> sim(scene, apps::sedov::make_blast(cfg, 1.2));
+    const auto r = run_to(sim, 0.05);
+    expect_common_checks(r, 1e-2, "sedov 24^3 beta 1e10");
+    const auto f = apps::sedov::measure(sim.particles(), sim.time(), cfg);
+    EXPECT_LT(std::fabs(f.shock_radius - f.shock_radius_exact), 2 * 1.2 / cfg.n);
+    // Cleaning keeps h|div B|/|B| at the per-cent level in the MHD tests
+    // (Orszag-Tang 128^2: < 1 %); a blast that sweeps the field into a shell
+    // is harder: 0.1 on the mean.
+    EXPECT_LT(r["divb_error_mean_max"].get<double>(), 0.1);
+}
+
+engine::Scene<2> noh_scene(const apps::noh::NohConfig& cfg) {
+    engine::Scene<2> scene;
+    scene.box = apps::noh::box(cfg);
+    scene.eos = engine::Adiabatic{apps::noh::gamma};
+    scene.viscosity = engine::ViscosityCD10{{0.0, 1.0, 0.1}};
+    return scene;
+}
+
+// Noh in 2D at 40 per unit length to t = 0.6 (R_s = 0.2).
+TEST(StabilitySuite, NohImplosionReachesThePostShockDensity) {
+    apps::noh::NohConfig cfg;
+    cfg.n = 40;
+    engine::Simulation<2> sim(noh_scene(cfg), apps::noh::make_disc(cfg, 1.2));
+    const auto r = run_to(sim, 0.6);
+    expect_common_checks(r, 1e-2, "noh n=40");
+    const auto f = apps::noh::measure(sim.particles(), sim.time(), cfg);
+    std::printf("noh n=40: rho_post %.3f, R_s %.4f (exact %.4f), pre-shock error %.4f, centre "
+                "rho %.2f, dip to r = %.4f\n",
+                f.post_shock_density, f.shock_radius, f.shock_radius_exact, f.pre_shock_error,
+                f.centre_density, f.dip_width);
+    // Behind the shock, away from the wall-heated centre and the smoothed
+    // front: 16 within 10 % (SPH codes scatter by several per cent there).
+    EXPECT_NEAR(f.post_shock_density, apps::noh::post_shock_density,
+                0.1 * apps::noh::post_shock_density);
+    // The front, where rho crosses 10, within 10 % of t/3 (about three
+    // post-shock smoothing lengths at this resolution).
+    EXPECT_NEAR(f.shock_radius, f.shock_radius_exact, 0.1 * f.shock_radius_exact);
+    // The infall ahead of the shock compresses as 1 + t/r: within 5 %.
+    EXPECT_LT(f.pre_shock_error, 0.05);
+    // Wall heating: the centre is under-dense, but not empty.
+    EXPECT_LT(f.centre_density, apps::noh::post_shock_density);
+    EXPECT_GT(f.centre_density, 0.25 * apps::noh::post_shock_density);
+}
+
+double gresho_l1(engine::ViscositySwitch visc, int n, double t_end, nlohmann::json* report) {
+    engine::Scene<2> scene;
+    scene.box = apps::gresho::box();
+    scene.eos = engine::Adiabatic{apps::gresho::gamma};
+    scene.viscosity = visc;
+    engine::Simulation<2> sim(scene, apps::gresho::make_vortex(n, 1.2));
+    *report = run_to(sim, t_end);
+    return apps::gresho::l1_vphi(sim.particles());
+}
+
+// Gresho-Chan to t = 1 for a constant alpha = 1 and the Cullen-Dehnen switch.
+TEST(StabilitySuite, GreshoVortexKeepsItsProfileAndTheSwitchHelps) {
+    nlohmann::json r_const, r_cd10, r_cd10_fine;
+    const engine::ViscosityCD10 cd10{{0.0, 1.0, 0.1}};
+    const double l1_const = gresho_l1(engine::ViscosityConst{1.0}, 32, 1.0, &r_const);
+    const double l1_cd10 = gresho_l1(cd10, 32, 1.0, &r_cd10);
+    const double l1_cd10_fine = gresho_l1(cd10, 48, 1.0, &r_cd10_fine);
+    std::printf("gresho t=1: L1(v_phi) 32^2 const %.4e, cd10 %.4e; 48^2 cd10 %.4e\n", l1_const,
+                l1_cd10, l1_cd10_fine);
+    // No shocks: viscosity turns kinetic energy into heat and keeps the
+    // total, so energy is kept to the integrator's error.
+    expect_common_checks(r_const, 1e-3, "gresho 32^2 const");
+    expect_common_checks(r_cd10, 1e-3, "gresho 32^2 cd10");
+    expect_common_checks(r_cd10_fine, 1e-3, "gresho 48^2 cd10");
+    // A constant alpha = 1 is a shear viscosity nu ~ 0.1 alpha v_sig h (124/105)
+    // ~ 0.026 at 32^2 (v_sig ~ 2 c_s ~ 5.8): the vortex (L ~ 0.2) decays on
+    // L^2 / nu ~ 1.5, so it is expected to lose much of its peak by t = 1.
+    // The switch exists to turn that off in shear flows: it must do better by
+    // a clear margin (20 %), and converge.
+    EXPECT_LT(l1_cd10, 0.8 * l1_const);
+    EXPECT_LT(l1_cd10_fine, l1_cd10);
+}
+
+// The guard rail: a field with div B != 0 and no cleaning runs away past a
+// tight limit, and the run stops with a message naming the limit.
+TEST(StabilitySuite, DivergenceRunawayStopsTheRunWithAMessage) {
+    engine::Scene<2> scene;
+    scene.box = apps::gresho::box();
+    scene.eos = engine::Adiabatic{apps::gresho::gamma};
+    engine::MhdConfig mhd;
+    mhd.cleaning = false;
+    scene.mhd = mhd;
+    auto p = apps::gresho::make_vortex(16, 1.2);
+    engine::Particles<2> q(p.size(), p.allocated() | engine::FieldSet{Field::B});
+    q.set_velocity_components(3);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        for (Field f : {Field::mass, Field::smoothing_length, Field::internal_energy})
+            q.col(f)[i] = p.col(f)[i];
+        for (int d = 0; d < 2; ++d) {
+            q.col(Field::position, d)[i] = p.col(Field::position, d)[i];
+            q.col(Field::velocity, d)[i] = p.col(Field::velocity, d)[i];
+        }
+        q.col(Field::velocity, 2)[i] = 0;
+        const double x = p.col(Field::position, 0)[i];
+        q.col(Field::B, 0)[i] = 1.0 + 0.5 * std::sin(2 * M_PI * x); // div B = pi cos(2 pi x)
+        q.col(Field::B, 1)[i] = 0;
+        q.col(Field::B, 2)[i] = 0;
+    }
+    engine::Simulation<2> sim(scene, std::move(q));
+    try {
+        run_to(sim, 0.1, 1e-3);
+        FAIL() << "a div B error of order h pi / |B| ~ 0.2 passed a limit of 1e-3";
+    } catch (const engine::NumericalError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("div B error ran away"), std::string::npos) << what;
+        EXPECT_NE(what.find("--divb-limit 0.001"), std::string::npos) << what;
+    }
+}
+
+} // namespace
