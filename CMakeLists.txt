@@ -85,6 +85,8 @@ spmhd_app(sph-turbulence spmhd_turbulence apps/turbulence/turbulence.cpp)
 spmhd_app(sph-sedov spmhd_sedov apps/sedov/sedov.cpp)
 spmhd_app(sph-noh spmhd_noh apps/noh/noh.cpp)
 spmhd_app(sph-gresho spmhd_gresho apps/gresho/gresho.cpp)
+spmhd_app(sph-field-loop spmhd_field_loop apps/field_loop/field_loop.cpp)
+spmhd_app(sph-pairing spmhd_pairing apps/pairing/pairing.cpp)
 # Any problem from an initial-conditions file (a snapshot of any app is one).
 spmhd_app(sph-run spmhd_run apps/run/initial_conditions.cpp)
 

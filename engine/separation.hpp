@@ -27,6 +27,14 @@ struct ClosestPair {
 template <int Dim>
 ClosestPair closest_pair(const Simulation<Dim>& sim);
 
+// The fraction of particles whose nearest interacting neighbour is closer than
+// `threshold` local spacings (the same measure as ClosestPair::ratio).
+template <int Dim>
+double paired_fraction(const Simulation<Dim>& sim, double threshold);
+
+extern template double paired_fraction<1>(const Simulation<1>&, double);
+extern template double paired_fraction<2>(const Simulation<2>&, double);
+extern template double paired_fraction<3>(const Simulation<3>&, double);
 extern template ClosestPair closest_pair<1>(const Simulation<1>&);
 extern template ClosestPair closest_pair<2>(const Simulation<2>&);
 extern template ClosestPair closest_pair<3>(const Simulation<3>&);

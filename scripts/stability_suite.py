@@ -12,8 +12,8 @@ finished with finite values, the h iteration's bisection fallbacks and
 reruns, the energy drift, the div B error (MHD), and the closest pair over
 the local spacing; each against the bound written in CASES below. The case's
 own accuracy figure comes from summary.json "diagnostics". Runs whose
-summary.json exists with the same command are not rerun (delete DIR to
-redo). Exits 1 when a check fails, naming it and by how much.
+summary.json exists with the same command and the same app binary are not
+rerun (delete DIR to redo). Exits 1 when a check fails, naming it and by how much.
 """
 
 import argparse
@@ -25,12 +25,14 @@ import sys
 import time
 
 # Bounds every case shares unless it says otherwise (the reasons are in
-# tests/apps/test_stability.cpp): energy drift 1 %, mean h|div B|/|B| 0.1,
+# tests/apps/test_stability.cpp): energy drift 1 %, |B|^2-weighted mean
+# h|div B|/|B| 0.1 (apps/common/stability.hpp says why weighted),
 # closest pair above a third of the local spacing (a lattice gives 1).
-DEFAULT_BOUNDS = {"energy_drift": 1e-2, "divb_error_mean_max": 0.1, "min_separation": 1.0 / 3.0}
+DEFAULT_BOUNDS = {"energy_drift": 1e-2, "divb_error_weighted_max": 0.1, "min_separation": 1.0 / 3.0}
 
 # name, app, flags, larger-variant flags, accuracy figure (diagnostics key,
-# what it is compared against), extra bounds.
+# what it is compared against), extra bounds ("expect": "degraded" for a case
+# that shows a known failure, such as the cubic spline pairing).
 CASES = [
     ("sedov", "sph-sedov", "", "--n 64",
      ("shock_radius_error_over_h0", "|R - R_sedov| / h0, similarity solution"), {}),
@@ -41,6 +43,19 @@ CASES = [
     ("noh-weak-field", "sph-noh", "--mhd --plasma-beta 1e10", "--n 200",
      ("post_shock_density_error", "|rho_post / 16 - 1|, beta 1e10"), {}),
     ("ryu-jones-1a", "sph-ryu-jones", "--case 1a", "--case 1a --n 1600", None, {}),
+    ("field-loop-tp13", "sph-field-loop", "--resistivity-switch tp13", "--n 128",
+     ("magnetic_energy_kept", "E_mag(2) / E_mag(0)"), {}),
+    ("field-loop-pm05", "sph-field-loop", "--resistivity-switch pm05", "--n 128",
+     ("magnetic_energy_kept", "E_mag(2) / E_mag(0)"), {}),
+    ("field-loop-const", "sph-field-loop", "--resistivity-switch const --alpha-b 1", "--n 128",
+     ("magnetic_energy_kept", "E_mag(2) / E_mag(0)"), {}),
+    ("field-loop-tp13-fast", "sph-field-loop", "--resistivity-switch tp13 --resistive-signal fast",
+     "--n 128", ("magnetic_energy_kept", "E_mag(2) / E_mag(0), fast signal"), {}),
+    ("field-loop-pm05-fast", "sph-field-loop", "--resistivity-switch pm05 --resistive-signal fast",
+     "--n 128", ("magnetic_energy_kept", "E_mag(2) / E_mag(0), fast signal"), {}),
+    ("field-loop-const-fast", "sph-field-loop",
+     "--resistivity-switch const --alpha-b 1 --resistive-signal fast", "--n 128",
+     ("magnetic_energy_kept", "E_mag(2) / E_mag(0), fast signal"), {}),
     ("gresho-const", "sph-gresho", "--viscosity-switch const", "--n 128",
      ("l1_vphi", "L1(v_phi), stationary profile"), {"energy_drift": 1e-3}),
     ("gresho-mm97", "sph-gresho", "--viscosity-switch mm97", "--n 128",
@@ -49,6 +64,17 @@ CASES = [
      ("l1_vphi", "L1(v_phi), stationary profile"), {"energy_drift": 1e-3}),
     ("gresho-tp", "sph-gresho", "--viscosity-switch tp", "--n 128",
      ("l1_vphi", "L1(v_phi), stationary profile"), {"energy_drift": 1e-3}),
+    ("pairing-cubic-113", "sph-pairing", "--kernel cubic --hfact 1.5", "--n 32",
+     ("paired_fraction", "fraction closer than 0.5 spacings: cubic pairs (Dehnen & Aly 2012)"),
+     {"expect": "degraded"}),
+    ("pairing-wendland-c4-113", "sph-pairing", "--kernel wendland-c4 --hfact 1.5", "--n 32",
+     ("paired_fraction", "fraction closer than 0.5 spacings: Wendland must not pair"),
+     {"min_separation": 0.5}),
+    # The default cubic at hfact 1.2 (58 neighbours) sits at Dehnen & Aly's
+    # threshold (~60): with 20 % displacements a few per cent of it pairs.
+    ("pairing-cubic-58", "sph-pairing", "--kernel cubic --hfact 1.2", "--n 32",
+     ("paired_fraction", "fraction closer than 0.5 spacings at the default hfact"),
+     {"expect": "degraded"}),
     ("orszag-tang-t2", "sph-orszag-tang", "--n 64 --t-end 2 --dt-out 0.5", "--n 128 --t-end 2 --dt-out 0.5",
      None, {}),
     ("kelvin-helmholtz-t3", "sph-kelvin-helmholtz", "--n 64 --t-end 3 --dt-out 0.5",
@@ -64,7 +90,10 @@ def run_case(bindir, out, name, app, flags, threads):
         cmd += ["--threads", str(threads)]
     stamp = os.path.join(folder, "suite_command.txt")
     summary = os.path.join(folder, "summary.json")
-    if os.path.exists(summary) and os.path.exists(stamp) and open(stamp).read() == " ".join(cmd):
+    binary = os.stat(cmd[0])
+    # The command and the binary it ran: a rebuilt app reruns.
+    key = " ".join(cmd) + f"\n{binary.st_size} {binary.st_mtime_ns}"
+    if os.path.exists(summary) and os.path.exists(stamp) and open(stamp).read() == key:
         return json.load(open(summary)), True
     print(f"  running {name}: {' '.join(cmd[1:])}", flush=True)
     t0 = time.time()
@@ -73,7 +102,7 @@ def run_case(bindir, out, name, app, flags, threads):
         raise SystemExit(f"stability_suite.py: {name}: {app} wrote no summary.json "
                          f"(exit {proc.returncode}):\n{proc.stdout[-2000:]}")
     with open(stamp, "w") as f:
-        f.write(" ".join(cmd))
+        f.write(key)
     s = json.load(open(summary))
     print(f"    exit {proc.returncode}, {time.time() - t0:.1f} s", flush=True)
     return s, False
@@ -87,10 +116,10 @@ def checks(s, bounds):
     if "energy_drift" in st:
         out.append(("energy_drift", st["energy_drift"], bounds["energy_drift"],
                     st["energy_drift"] < bounds["energy_drift"]))
-    if "divb_error_mean_max" in st:
-        out.append(("divb_error_mean_max", st["divb_error_mean_max"],
-                    bounds["divb_error_mean_max"],
-                    st["divb_error_mean_max"] < bounds["divb_error_mean_max"]))
+    if "divb_error_weighted_max" in st:
+        out.append(("divb_error_weighted_max", st["divb_error_weighted_max"],
+                    bounds["divb_error_weighted_max"],
+                    st["divb_error_weighted_max"] < bounds["divb_error_weighted_max"]))
     if "min_separation" in st:
         v = st["min_separation"]["over_local_spacing"]
         out.append(("min_separation", v, bounds["min_separation"], v > bounds["min_separation"]))
@@ -124,29 +153,34 @@ def main():
             continue
         full = (flags + " " + large).strip() if a.large else flags
         s, cached = run_case(a.bin, a.out, name, app, full, a.threads)
-        bounds = dict(DEFAULT_BOUNDS, **extra)
+        bounds = dict(DEFAULT_BOUNDS, **{k: v for k, v in extra.items() if k != "expect"})
         result = checks(s, bounds)
         bad = [c for c in result if not c[3]]
-        for c in bad:
-            failures.append(f"{name}: {c[0]} = {fmt(c[1])} (bound {fmt(c[2])})")
         st = s.get("stability", {})
+        verdict = "stable" if not bad else (
+            "failed" if s["status"] != "ok" or not st.get("finite") else "degraded")
+        expected = extra.get("expect", "stable")
+        if verdict != expected:
+            failures.append(f"{name}: {verdict}, expected {expected}: " + "; ".join(
+                f"{c[0]} = {fmt(c[1])} (bound {fmt(c[2])})" for c in bad))
         acc = ""
         if figure and figure[0] in s.get("diagnostics", {}):
-            acc = f"{fmt(s['diagnostics'][figure[0]])} ({figure[1]})"
+            acc = f"{fmt(s['diagnostics'][figure[0]])} ({figure[1]})".replace("|", "\\|")
         rows.append({
             "case": name, "command": f"{app} {full}".strip(), "particles": s["particles"],
-            "steps": s["steps"], "wall": s["wall_seconds"], "verdict": "stable" if not bad else
-            ("failed" if s["status"] != "ok" or not st.get("finite") else "degraded"),
+            "steps": s["steps"], "wall": s["wall_seconds"],
+            "verdict": verdict + ("" if expected == "stable" else f" (as expected)"),
             "energy": st.get("energy_drift"), "divb": st.get("divb_error_mean_max"),
-            "divb_max": st.get("divb_error_max_max"),
+            "divb_max": st.get("divb_error_max_max"), "divb_w": st.get("divb_error_weighted_max"),
             "sep": st.get("min_separation", {}).get("over_local_spacing"),
             "bisect": st.get("h_bisections"), "reruns": st.get("h_reruns"), "accuracy": acc,
             "bad": "; ".join(f"{c[0]} {fmt(c[1])} vs {fmt(c[2])}" for c in bad)})
-    header = ("| case | verdict | particles | steps | wall [s] | energy drift | mean / max h\\|div B\\|/\\|B\\| "
+    header = ("| case | verdict | particles | steps | wall [s] | energy drift | weighted / mean / max h\\|div B\\|/\\|B\\| "
               "| min sep / spacing | h bisections / reruns | accuracy figure |")
     lines = [header, "|" + "---|" * 10]
     for r in rows:
-        divb = "-" if r["divb"] is None else f"{fmt(r['divb'])} / {fmt(r['divb_max'])}"
+        divb = ("-" if r["divb"] is None else
+                f"{fmt(r['divb_w'])} / {fmt(r['divb'])} / {fmt(r['divb_max'])}")
         verdict = r["verdict"] + (f" ({r['bad']})" if r["bad"] else "")
         lines.append(f"| {r['case']} | {verdict} | {r['particles']} | {r['steps']} | {r['wall']:.1f} "
                      f"| {fmt(r['energy']) if r['energy'] is not None else '-'} | {divb} "
@@ -159,8 +193,8 @@ def main():
             f.write("# Stability suite\n\n"
                     "Regenerate with `scripts/stability_suite.py --report docs/results/stability.md`"
                     " (add `--large` for the larger variants). Bounds: energy drift "
-                    f"{DEFAULT_BOUNDS['energy_drift']:g} (Gresho 1e-3), mean h|div B|/|B| "
-                    f"{DEFAULT_BOUNDS['divb_error_mean_max']:g}, closest pair over the local "
+                    f"{DEFAULT_BOUNDS['energy_drift']:g} (Gresho 1e-3), |B|^2-weighted mean h|div B|/|B| "
+                    f"{DEFAULT_BOUNDS['divb_error_weighted_max']:g}, closest pair over the local "
                     "spacing above 1/3; reasons in tests/apps/test_stability.cpp.\n\n"
                     + table + "\n\nCommands:\n\n" + commands + "\n")
     if failures:

@@ -139,8 +139,8 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
                    "no limit")
         ->capture_default_str();
     app.add_option("--divb-limit", opt.divb_limit,
-                   "MHD scenes: stop the run (exit 3, last good snapshot kept) when the mean "
-                   "h|div B|/|B| exceeds this; 0: never")
+                   "MHD scenes: stop the run (exit 3, last good snapshot kept) when the "
+                   "|B|^2-weighted mean h|div B|/|B| exceeds this; 0: never")
         ->check(finite_range(0.0, 1e300))
         ->capture_default_str();
     app.add_flag("--overwrite", opt.overwrite,

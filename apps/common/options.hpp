@@ -48,7 +48,7 @@ struct CommonOptions {
     bool describe = false;                   // print the stages and declared fields, then exit
     std::vector<double> body_force{0, 0, 0}; // gx gy gz: a constant external acceleration
     int max_snapshots = 1000;                // refuse a --dt-out that writes more
-    double divb_limit = 1.0; // MHD: stop when mean h|div B|/|B| exceeds it; 0: never
+    double divb_limit = 1.0; // MHD: stop when the |B|^2-weighted h|div B|/|B| exceeds it
     // Runs that lose nothing (checkpoints, restarts, output folders).
     std::string restart;          // a checkpoint to continue from
     double checkpoint_every = 30; // wall minutes between checkpoints; 0: only at the end

@@ -5,9 +5,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace apps {
+
+namespace {
+// sum V h|div B||B| / sum V |B|^2 over the particles, in index order.
+template <int Dim>
+double weighted_divb_error(const engine::Particles<Dim>& p) {
+    using engine::Field;
+    const double *m = p.col(Field::mass), *rho = p.col(Field::density),
+                 *h = p.col(Field::smoothing_length), *divb = p.col(Field::div_B);
+    const double* brho[3] = {p.col(Field::B_over_rho, 0), p.col(Field::B_over_rho, 1),
+                             p.col(Field::B_over_rho, 2)};
+    double error = 0, norm = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double B2 = 0;
+        for (int c = 0; c < 3; ++c)
+            B2 += rho[i] * brho[c][i] * rho[i] * brho[c][i];
+        const double V = m[i] / rho[i];
+        error += V * h[i] * std::fabs(divb[i]) * std::sqrt(B2);
+        norm += V * B2;
+    }
+    return norm > 0 ? error / norm : 0.0;
+}
+} // namespace
 
 template <int Dim>
 void StabilityMonitor<Dim>::start(const engine::Simulation<Dim>& sim) {
@@ -16,7 +39,7 @@ void StabilityMonitor<Dim>::start(const engine::Simulation<Dim>& sim) {
                     sim.diagnostics().has("total") && sim.diagnostics()["total"] != 0;
     energy0_ = conservative_ ? sim.diagnostics()["total"] : 0;
     energy_drift_ = 0;
-    divb_mean_max_ = divb_max_max_ = 0;
+    divb_mean_max_ = divb_max_max_ = divb_weighted_max_ = divb_weighted_ = 0;
     min_separation_ = -1;
     sample(sim);
 }
@@ -30,6 +53,8 @@ void StabilityMonitor<Dim>::sample(const engine::Simulation<Dim>& sim) {
     if (d.has("divb_error_mean")) {
         divb_mean_max_ = std::max(divb_mean_max_, d["divb_error_mean"]);
         divb_max_max_ = std::max(divb_max_max_, d["divb_error_max"]);
+        divb_weighted_ = weighted_divb_error(sim.particles());
+        divb_weighted_max_ = std::max(divb_weighted_max_, divb_weighted_);
     }
     const auto c = engine::closest_pair(sim);
     if (c.id_a >= 0 && (min_separation_ < 0 || c.ratio < min_separation_)) {
@@ -44,11 +69,12 @@ template <int Dim>
 void StabilityMonitor<Dim>::after_step(const engine::Simulation<Dim>& sim) {
     sample(sim);
     const auto& d = sim.diagnostics();
-    if (divb_limit_ > 0 && d.has("divb_error_mean") && !(d["divb_error_mean"] <= divb_limit_)) {
+    if (divb_limit_ > 0 && d.has("divb_error_mean") && !(divb_weighted_ <= divb_limit_)) {
         std::ostringstream os;
-        os << "the div B error ran away: mean h|div B|/|B| = " << d["divb_error_mean"] << " (max "
-           << d["divb_error_max"] << ") at step " << sim.steps() << " (t = " << sim.time()
-           << ") is above --divb-limit " << divb_limit_;
+        os << "the div B error ran away: the |B|^2-weighted mean h|div B|/|B| = " << divb_weighted_
+           << " (plain mean " << d["divb_error_mean"] << ", max " << d["divb_error_max"]
+           << ") at step " << sim.steps() << " (t = " << sim.time() << ") is above --divb-limit "
+           << divb_limit_;
         throw engine::NumericalError(os.str());
     }
 }
@@ -65,6 +91,7 @@ nlohmann::json StabilityMonitor<Dim>::report(const engine::Simulation<Dim>& sim,
     if (sim.diagnostics().has("divb_error_mean")) {
         r["divb_error_mean_max"] = divb_mean_max_;
         r["divb_error_max_max"] = divb_max_max_;
+        r["divb_error_weighted_max"] = divb_weighted_max_;
         r["divb_limit"] = divb_limit_;
     }
     if (min_separation_ >= 0)
@@ -81,7 +108,7 @@ std::vector<std::pair<std::string, std::vector<double>>> StabilityMonitor<Dim>::
     return {
         {"conservative", {conservative_ ? 1.0 : 0.0}},
         {"energy", {energy0_, energy_drift_}},
-        {"divb", {divb_mean_max_, divb_max_max_}},
+        {"divb", {divb_mean_max_, divb_max_max_, divb_weighted_max_, divb_weighted_}},
         {"separation",
          {min_separation_, min_separation_time_, min_separation_ids_[0], min_separation_ids_[1]}}};
 }
@@ -95,9 +122,11 @@ void StabilityMonitor<Dim>::restore(
             if (n == name && v.size() == size) return &v;
         return nullptr;
     };
-    const auto *c = find("conservative", 1), *e = find("energy", 2), *d = find("divb", 2),
+    const auto *c = find("conservative", 1), *e = find("energy", 2), *d = find("divb", 4),
                *s = find("separation", 4);
     if (!c || !e || !d || !s) { // an older checkpoint: the record starts here
+        std::fprintf(stderr, "note: the checkpoint holds no stability record (an older "
+                             "version); summary.json's record starts at this restart\n");
         start(sim);
         return;
     }
@@ -106,6 +135,8 @@ void StabilityMonitor<Dim>::restore(
     energy_drift_ = (*e)[1];
     divb_mean_max_ = (*d)[0];
     divb_max_max_ = (*d)[1];
+    divb_weighted_max_ = (*d)[2];
+    divb_weighted_ = (*d)[3];
     min_separation_ = (*s)[0];
     min_separation_time_ = (*s)[1];
     min_separation_ids_[0] = (*s)[2];

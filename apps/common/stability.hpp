@@ -13,6 +13,13 @@
 //                     for scenes with no driving and no body force (else absent)
 //   divb_error_mean_max, divb_error_max_max
 //                     the largest mean and max h|div B|/|B| of any step (MHD)
+//   divb_error_weighted_max
+//                     the largest |B|^2-weighted mean of h|div B|/|B|,
+//                     sum V h|div B||B| / sum V |B|^2 (V = m / rho): the part
+//                     of the field that is divergence error. Particles where
+//                     the field is nearly zero (a field loop's edge, where
+//                     |B| falls from 1e-3 to 0) dominate the plain mean but
+//                     carry no weight here, so the guard rail reads this one
 //   min_separation    the smallest r_ab / local spacing of any interacting
 //                     pair (engine/separation.hpp), with its ids and time
 //   h_bisections      h solves that fell back from Newton-Raphson to bisection
@@ -33,8 +40,8 @@ namespace apps {
 template <int Dim>
 class StabilityMonitor {
 public:
-    // divb_limit: the mean h|div B|/|B| above which after_step stops the run
-    // (0: never).
+    // divb_limit: the |B|^2-weighted mean h|div B|/|B| above which after_step
+    // stops the run (0: never).
     explicit StabilityMonitor(double divb_limit) : divb_limit_(divb_limit) {}
 
     // At t = 0, once the simulation is initialised (not on a restart: restore()).
@@ -56,7 +63,7 @@ private:
     double divb_limit_;
     bool conservative_ = false; // energy_drift is meaningful
     double energy0_ = 0, energy_drift_ = 0;
-    double divb_mean_max_ = 0, divb_max_max_ = 0;
+    double divb_mean_max_ = 0, divb_max_max_ = 0, divb_weighted_max_ = 0, divb_weighted_ = 0;
     double min_separation_ = -1, min_separation_time_ = 0; // < 0: no pair yet
     double min_separation_ids_[2] = {-1, -1};
 };

@@ -41,5 +41,8 @@ for app in sph-sedov sph-noh; do
   for r in const pm05 tp13; do check $app --n 16 --mhd --resistivity-switch "$r"; done
 done
 for v in const mm97 cd10 tp; do check sph-gresho --n 16 --viscosity-switch "$v"; done
+for r in const pm05 tp13; do check sph-field-loop --n 16 --resistivity-switch "$r"; done
+check sph-field-loop --n 16 --no-cleaning
+check sph-pairing --n 8
 echo "test_dead_work: $runs scenes audited, $failures with dead work"
 [ $failures -eq 0 ]

@@ -25,14 +25,14 @@ import json, sys
 w = sys.argv[1]
 tight = json.load(open(f"{w}/tight/summary.json"))
 assert tight["status"] == "unstable" and "--divb-limit" in tight["error"], tight
-assert tight["stability"]["divb_error_mean_max"] > 1e-3, tight["stability"]
+assert tight["stability"]["divb_error_weighted_max"] > 1e-3, tight["stability"]
 ok = json.load(open(f"{w}/default/summary.json"))
 s = ok["stability"]
 assert ok["status"] == "ok", ok["status"]
 for key in ("finite", "h_bisections", "h_reruns", "energy_drift", "divb_error_mean_max",
-            "divb_error_max_max", "min_separation"):
+            "divb_error_max_max", "divb_error_weighted_max", "min_separation"):
     assert key in s, key
-assert s["finite"] is True and s["divb_error_mean_max"] < 1.0, s
+assert s["finite"] is True and s["divb_error_weighted_max"] < 1.0, s
 assert 0.3 < s["min_separation"]["over_local_spacing"] <= 1.01, s
 assert s["energy_drift"] < 1e-3, s
 PY

@@ -31,6 +31,7 @@ cases=(
   "sedov-mhd|sph-sedov|--n 12 --mhd"
   "noh|sph-noh|--n 20 --viscosity-switch cd10"
   "gresho|sph-gresho|--n 16"
+  "field-loop|sph-field-loop|--n 16 --resistive-signal fast"
 )
 for c in "${cases[@]}"; do
   IFS='|' read -r name app flags <<< "$c"

@@ -3,9 +3,12 @@
 // converge, energy, pairing) and the case's own accuracy figure. Every bound
 // says where it comes from; a failed check names itself and the value.
 #include "apps/common/stability.hpp"
+#include "apps/field_loop/field_loop.hpp"
 #include "apps/gresho/gresho.hpp"
 #include "apps/noh/noh.hpp"
+#include "apps/pairing/pairing.hpp"
 #include "apps/sedov/sedov.hpp"
+#include "engine/separation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -105,8 +108,8 @@ TEST(StabilitySuite, SedovBlastInAWeakFieldStaysCleanAndUnchanged) {
     EXPECT_LT(std::fabs(f.shock_radius - f.shock_radius_exact), 2 * 1.2 / cfg.n);
     // Cleaning keeps h|div B|/|B| at the per-cent level in the MHD tests
     // (Orszag-Tang 128^2: < 1 %); a blast that sweeps the field into a shell
-    // is harder: 0.1 on the mean.
-    EXPECT_LT(r["divb_error_mean_max"].get<double>(), 0.1);
+    // is harder: 0.1 on the |B|^2-weighted mean (apps/common/stability.hpp).
+    EXPECT_LT(r["divb_error_weighted_max"].get<double>(), 0.1);
 }
 
 engine::Scene<2> noh_scene(const apps::noh::NohConfig& cfg) {
@@ -174,6 +177,84 @@ TEST(StabilitySuite, GreshoVortexKeepsItsProfileAndTheSwitchHelps) {
     // a clear margin (20 %), and converge.
     EXPECT_LT(l1_cd10, 0.8 * l1_const);
     EXPECT_LT(l1_cd10_fine, l1_cd10);
+}
+
+double field_loop_kept(physics::ResistivitySwitch resistivity, physics::ResistiveSignal signal,
+                       nlohmann::json* report) {
+    engine::Scene<2> scene;
+    scene.box = apps::field_loop::box();
+    scene.eos = engine::Adiabatic{apps::field_loop::gamma};
+    engine::MhdConfig mhd;
+    mhd.resistivity = resistivity;
+    mhd.signal = signal;
+    scene.mhd = mhd;
+    engine::Simulation<2> sim(scene, apps::field_loop::make_loop(32, 1.2));
+    sim.initialise();
+    const double e0 = sim.diagnostics()["magnetic"];
+    *report = run_to(sim, 2.0);
+    return sim.diagnostics()["magnetic"] / e0;
+}
+
+// Field-loop advection at 64 x 32 to t = 2 (two crossings): |B| = 1e-3 inside,
+// exactly 0 outside. Every switch must survive B = 0; the weak curved field
+// shows how much each one dissipates.
+TEST(StabilitySuite, FieldLoopSurvivesZeroFieldAndEachSwitchKeepsWhatItShould) {
+    using physics::ResistiveSignal;
+    nlohmann::json r;
+    const double tp13_cross =
+        field_loop_kept(engine::ResistivityTP13{0.0, 1.0}, ResistiveSignal::cross_velocity, &r);
+    expect_common_checks(r, 1e-2, "field loop tp13 cross");
+    EXPECT_LT(r["divb_error_weighted_max"].get<double>(), 0.1);
+    // The cross signal speed |v_ab x r_ab| vanishes in a uniform flow, so
+    // resistivity does nothing here and SPH's Lagrangian advection carries
+    // the loop; only the loop's slight magnetic over-pressure moves particles.
+    EXPECT_GT(tp13_cross, 0.95);
+    // With the fast speed as the signal the resistivity acts in any flow:
+    // alpha_B <= 1 for every switch, so none may lose more than alpha_B = 1.
+    nlohmann::json rc, rt, rp;
+    const double c =
+        field_loop_kept(engine::ResistivityConst{1.0}, ResistiveSignal::fast_speed, &rc);
+    const double t =
+        field_loop_kept(engine::ResistivityTP13{0.0, 1.0}, ResistiveSignal::fast_speed, &rt);
+    const double p =
+        field_loop_kept(engine::ResistivityPM05{0.0, 1.0}, ResistiveSignal::fast_speed, &rp);
+    std::printf("field loop 64x32 t=2: E_mag kept, cross tp13 %.4f; fast const %.4f, tp13 %.4f, "
+                "pm05 %.4f\n",
+                tp13_cross, c, t, p);
+    for (const auto* rep : {&rc, &rt, &rp})
+        expect_common_checks(*rep, 1e-2, "field loop fast");
+    EXPECT_GT(t, c);
+    EXPECT_GT(p, c);
+}
+
+double paired_after(physics::AnyKernel kernel, double hfact, double* closest) {
+    engine::Scene<3> scene;
+    scene.box = apps::pairing::box();
+    scene.eos = engine::Adiabatic{apps::pairing::gamma};
+    scene.numerics.kernel = kernel;
+    scene.numerics.hfact = hfact;
+    engine::Simulation<3> sim(scene, apps::pairing::make_perturbed_lattice(16, hfact, 0.2, 1));
+    run_to(sim, 2.0);
+    *closest = engine::closest_pair(sim).ratio;
+    return engine::paired_fraction(sim, apps::pairing::paired_below);
+}
+
+// Pairing at 16^3, hfact 1.5 (about 113 neighbours for both kernels, radius 2),
+// t = 2 (about 25 sound-crossing times of h).
+TEST(StabilitySuite, CubicSplinePairsAtHighNeighbourNumberAndWendlandDoesNot) {
+    double closest_cubic = 0, closest_wendland = 0;
+    const double cubic = paired_after(physics::CubicSpline{}, 1.5, &closest_cubic);
+    const double wendland = paired_after(physics::WendlandC4{}, 1.5, &closest_wendland);
+    std::printf("pairing 16^3 hfact 1.5 t=2: paired cubic %.3f (closest %.3f), wendland-c4 %.3f "
+                "(closest %.3f)\n",
+                cubic, closest_cubic, wendland, closest_wendland);
+    // Dehnen & Aly (2012): beyond ~60 neighbours the cubic spline pairs; a
+    // tenth of the particles in pairs is the instability, not noise.
+    EXPECT_GT(cubic, 0.1);
+    // Wendland kernels are stable to pairing at any neighbour number: no pair
+    // closer than half a spacing, the perturbed lattice's order kept.
+    EXPECT_EQ(wendland, 0.0);
+    EXPECT_GT(closest_wendland, 0.5);
 }
 
 // The guard rail: a field with div B != 0 and no cleaning runs away past a
