@@ -87,6 +87,7 @@ spmhd_app(sph-noh spmhd_noh apps/noh/noh.cpp)
 spmhd_app(sph-gresho spmhd_gresho apps/gresho/gresho.cpp)
 spmhd_app(sph-field-loop spmhd_field_loop apps/field_loop/field_loop.cpp)
 spmhd_app(sph-pairing spmhd_pairing apps/pairing/pairing.cpp)
+spmhd_app(sph-mhd-blast spmhd_mhd_blast apps/mhd_blast/mhd_blast.cpp)
 # Any problem from an initial-conditions file (a snapshot of any app is one).
 spmhd_app(sph-run spmhd_run apps/run/initial_conditions.cpp)
 

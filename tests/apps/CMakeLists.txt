@@ -73,7 +73,7 @@ set_tests_properties(plot_turbulence PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 # div B guard rail; scripts/stability_suite.sh runs the apps and writes the table.
 spmhd_test(test_stability test_stability.cpp)
 target_link_libraries(test_stability PRIVATE spmhd_sedov spmhd_noh spmhd_gresho spmhd_field_loop
-                      spmhd_pairing)
+                      spmhd_pairing spmhd_mhd_blast)
 add_test(NAME guard_rails COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_guard_rails.sh
                                   $<TARGET_FILE:sph-orszag-tang> ${CMAKE_CURRENT_BINARY_DIR}/guard-rails)
 set_tests_properties(guard_rails PROPERTIES TIMEOUT 120)

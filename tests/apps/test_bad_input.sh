@@ -44,8 +44,8 @@ expect_ok() { # expect_ok APP args...: exit 0
 }
 
 apps="sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz sph-turbulence
-      sph-sedov sph-noh sph-gresho sph-field-loop sph-pairing"
-mhd_apps="sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-field-loop"
+      sph-sedov sph-noh sph-gresho sph-field-loop sph-pairing sph-mhd-blast"
+mhd_apps="sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-field-loop sph-mhd-blast"
 
 for app in $apps; do
   selected $app || continue
@@ -218,6 +218,8 @@ expect_error sph-gresho "--n: 8 is too small" --n 8
 expect_error sph-field-loop "--n: 33 is not allowed;;even" --n 33
 expect_error sph-pairing "--perturbation: 1 is not in [0, 1)" --perturbation 1
 expect_error sph-pairing "--n: 4 is too small" --n 4
+expect_error sph-mhd-blast "--plasma-beta: 0 is not in [1e-12, 1e12]" --plasma-beta 0
+expect_error sph-mhd-blast "--n: 17 is not allowed;;even" --n 17
 expect_ok sph-sedov --mhd --plasma-beta 1e10 --describe --out "$work/sedov-mhd"
 expect_ok sph-noh --mhd --describe --out "$work/noh-mhd"
 

@@ -32,6 +32,7 @@ cases=(
   "noh|sph-noh|--n 20 --viscosity-switch cd10"
   "gresho|sph-gresho|--n 16"
   "field-loop|sph-field-loop|--n 16 --resistive-signal fast"
+  "mhd-blast|sph-mhd-blast|--n 16 --no-tensile-correction --resistivity-switch pm05"
 )
 for c in "${cases[@]}"; do
   IFS='|' read -r name app flags <<< "$c"

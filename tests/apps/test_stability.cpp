@@ -5,6 +5,7 @@
 #include "apps/common/stability.hpp"
 #include "apps/field_loop/field_loop.hpp"
 #include "apps/gresho/gresho.hpp"
+#include "apps/mhd_blast/mhd_blast.hpp"
 #include "apps/noh/noh.hpp"
 #include "apps/pairing/pairing.hpp"
 #include "apps/sedov/sedov.hpp"
@@ -255,6 +256,52 @@ TEST(StabilitySuite, CubicSplinePairsAtHighNeighbourNumberAndWendlandDoesNot) {
     // closer than half a spacing, the perturbed lattice's order kept.
     EXPECT_EQ(wendland, 0.0);
     EXPECT_GT(closest_wendland, 0.5);
+}
+
+struct BlastOutcome {
+    nlohmann::json report;
+    double paired = 0, asymmetry = 0;
+};
+
+BlastOutcome mhd_blast(double beta, double t_end, bool tensile_correction) {
+    apps::mhd_blast::BlastConfig cfg;
+    cfg.beta = beta;
+    engine::Scene<2> scene;
+    scene.box = apps::mhd_blast::box();
+    scene.eos = engine::Adiabatic{apps::mhd_blast::gamma};
+    engine::MhdConfig mhd;
+    mhd.tensile_correction = tensile_correction;
+    scene.mhd = mhd;
+    engine::Simulation<2> sim(scene, apps::mhd_blast::make_blast(cfg, 64, 1.2));
+    BlastOutcome out;
+    out.report = run_to(sim, t_end);
+    out.paired = engine::paired_fraction(sim, 0.5);
+    out.asymmetry = apps::mhd_blast::asymmetry(sim.particles());
+    return out;
+}
+
+// The MHD blast at beta = 2e-4 (B0 = 100), 64^2, to t = 0.002 (the fast
+// front at r ~ 0.2): the Borve correction keeps the particles ordered; without
+// it the negative stress (B^2/2 > P everywhere) pairs them along the field.
+TEST(StabilitySuite, MhdBlastAtLowBetaNeedsTheTensileCorrection) {
+    const auto with = mhd_blast(2e-4, 0.002, true);
+    const auto without = mhd_blast(2e-4, 0.002, false);
+    std::printf("mhd blast beta 2e-4 64^2: with correction paired %.4f, min sep %.4f, asym %.2e; "
+                "without paired %.4f, min sep %.4g\n",
+                with.paired, with.report["min_separation"]["over_local_spacing"].get<double>(),
+                with.asymmetry, without.paired,
+                without.report["min_separation"]["over_local_spacing"].get<double>());
+    expect_common_checks(with.report, 1e-2, "mhd blast beta 2e-4");
+    EXPECT_LT(with.report["divb_error_weighted_max"].get<double>(), 0.1);
+    EXPECT_EQ(with.paired, 0.0);
+    // The set-up is symmetric under x -> -x and so is every pair force: only
+    // round-off may break the symmetry.
+    EXPECT_LT(with.asymmetry, 1e-10);
+    // The instability the correction exists for (Phillips & Monaghan 1985):
+    // particles clump to a tenth of their spacing.
+    EXPECT_TRUE(without.report["finite"].get<bool>());
+    EXPECT_LT(without.report["min_separation"]["over_local_spacing"].get<double>(), 0.1);
+    EXPECT_GT(without.paired, 0.01);
 }
 
 // The guard rail: a field with div B != 0 and no cleaning runs away past a
