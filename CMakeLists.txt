@@ -88,6 +88,7 @@ spmhd_app(sph-gresho spmhd_gresho apps/gresho/gresho.cpp)
 spmhd_app(sph-field-loop spmhd_field_loop apps/field_loop/field_loop.cpp)
 spmhd_app(sph-pairing spmhd_pairing apps/pairing/pairing.cpp)
 spmhd_app(sph-mhd-blast spmhd_mhd_blast apps/mhd_blast/mhd_blast.cpp)
+spmhd_app(sph-shock-tube spmhd_shock_tube apps/shock_tube/shock_tube.cpp)
 # Any problem from an initial-conditions file (a snapshot of any app is one).
 spmhd_app(sph-run spmhd_run apps/run/initial_conditions.cpp)
 

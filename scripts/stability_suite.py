@@ -42,6 +42,10 @@ CASES = [
      ("post_shock_density_error", "|rho_post / 16 - 1|"), {}),
     ("noh-weak-field", "sph-noh", "--mhd --plasma-beta 1e10", "--n 200",
      ("post_shock_density_error", "|rho_post / 16 - 1|, beta 1e10"), {}),
+    ("mach-50-tube", "sph-shock-tube", "--mach 50", "--mach 50 --n 800",
+     ("plateau_error", "post-shock plateau against the Rankine-Hugoniot jump"), {}),
+    ("mach-50-tube-weak-field", "sph-shock-tube", "--mach 50 --mhd --plasma-beta 1e10",
+     "--mach 50 --n 800", ("plateau_error", "plateau against the jump, beta 1e10"), {}),
     ("ryu-jones-1a", "sph-ryu-jones", "--case 1a", "--case 1a --n 1600", None, {}),
     ("field-loop-tp13", "sph-field-loop", "--resistivity-switch tp13", "--n 128",
      ("magnetic_energy_kept", "E_mag(2) / E_mag(0)"), {}),
@@ -206,7 +210,10 @@ def main():
                     " (add `--large` for the larger variants). Bounds: energy drift "
                     f"{DEFAULT_BOUNDS['energy_drift']:g} (Gresho 1e-3), |B|^2-weighted mean h|div B|/|B| "
                     f"{DEFAULT_BOUNDS['divb_error_weighted_max']:g}, closest pair over the local "
-                    "spacing above 1/3; reasons in tests/apps/test_stability.cpp.\n\n"
+                    "spacing above 1/3; reasons in tests/apps/test_stability.cpp. The stability "
+                    "map (stable / degraded / failed by shock Mach number and plasma beta, per "
+                    "scheme) is in [stability_map.md](stability_map.md), from "
+                    "`bench/stability-map --quick --report docs/results`.\n\n"
                     + table + "\n\nCommands:\n\n" + commands + "\n")
     if failures:
         print("stability_suite.py: checks failed:\n  " + "\n  ".join(failures))

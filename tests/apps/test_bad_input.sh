@@ -44,7 +44,8 @@ expect_ok() { # expect_ok APP args...: exit 0
 }
 
 apps="sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz sph-turbulence
-      sph-sedov sph-noh sph-gresho sph-field-loop sph-pairing sph-mhd-blast"
+      sph-sedov sph-noh sph-gresho sph-field-loop sph-pairing sph-mhd-blast
+      sph-shock-tube"
 mhd_apps="sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-field-loop sph-mhd-blast"
 
 for app in $apps; do
@@ -220,6 +221,10 @@ expect_error sph-pairing "--perturbation: 1 is not in [0, 1)" --perturbation 1
 expect_error sph-pairing "--n: 4 is too small" --n 4
 expect_error sph-mhd-blast "--plasma-beta: 0 is not in [1e-12, 1e12]" --plasma-beta 0
 expect_error sph-mhd-blast "--n: 17 is not allowed;;even" --n 17
+expect_error sph-shock-tube "--mach: 1 is not in (1, 10000]" --mach 1
+expect_error sph-shock-tube "--plasma-beta 2;;--mhd" --plasma-beta 2
+expect_error sph-shock-tube "--perturbation 0.1;;--dim 1" --perturbation 0.1
+expect_error sph-shock-tube "--dim: 3 not in {1,2}" --dim 3
 expect_ok sph-sedov --mhd --plasma-beta 1e10 --describe --out "$work/sedov-mhd"
 expect_ok sph-noh --mhd --describe --out "$work/noh-mhd"
 

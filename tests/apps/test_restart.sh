@@ -33,6 +33,7 @@ cases=(
   "gresho|sph-gresho|--n 16"
   "field-loop|sph-field-loop|--n 16 --resistive-signal fast"
   "mhd-blast|sph-mhd-blast|--n 16 --no-tensile-correction --resistivity-switch pm05"
+  "shock-tube|sph-shock-tube|--dim 2 --n 40 --mach 10 --mhd --plasma-beta 1e-3 --perturbation 0.05"
 )
 for c in "${cases[@]}"; do
   IFS='|' read -r name app flags <<< "$c"

@@ -9,6 +9,7 @@
 #include "apps/noh/noh.hpp"
 #include "apps/pairing/pairing.hpp"
 #include "apps/sedov/sedov.hpp"
+#include "apps/shock_tube/shock_tube.hpp"
 #include "engine/separation.hpp"
 
 #include <gtest/gtest.h>
@@ -302,6 +303,74 @@ TEST(StabilitySuite, MhdBlastAtLowBetaNeedsTheTensileCorrection) {
     EXPECT_TRUE(without.report["finite"].get<bool>());
     EXPECT_LT(without.report["min_separation"]["over_local_spacing"].get<double>(), 0.1);
     EXPECT_GT(without.paired, 0.01);
+}
+
+// The jump conditions behind sph-shock-tube and the stability map.
+TEST(StabilitySuite, ShockJumpConditionsHold) {
+    namespace st = apps::shock_tube;
+    const double g = st::gamma;
+    for (double M : {2.0, 10.0, 100.0}) {
+        st::ShockConfig cfg;
+        cfg.mach = M;
+        const auto j = st::solve_jump(cfg);
+        // Rankine-Hugoniot for a hydro shock.
+        EXPECT_NEAR(j.compression, (g + 1) * M * M / ((g - 1) * M * M + 2), 1e-10) << M;
+        EXPECT_NEAR(j.pressure, (2 * g * M * M - (g - 1)) / (g + 1), 1e-8 * j.pressure) << M;
+    }
+    // A perpendicular MHD shock: the three fluxes through the shock, evaluated
+    // afresh from the solved state, agree (B / rho frozen in).
+    for (double beta : {1.0, 1e-3, 1e-6}) {
+        st::ShockConfig cfg;
+        cfg.mach = 5;
+        cfg.beta = beta;
+        const auto j = st::solve_jump(cfg);
+        const double r = j.compression, u1 = j.shock_speed, u2 = u1 / r;
+        const double b1 = j.b_upstream, b2 = j.b_downstream, p2 = j.pressure;
+        EXPECT_NEAR(b2, r * b1, 1e-12 * b2);
+        EXPECT_GT(r, 1.0);
+        EXPECT_LT(r, (g + 1) / (g - 1));
+        const double mom1 = 1 + 0.5 * b1 * b1 + u1 * u1, mom2 = p2 + 0.5 * b2 * b2 + r * u2 * u2;
+        EXPECT_NEAR(mom1, mom2, 1e-10 * mom1) << beta;
+        const double h = g / (g - 1);
+        const double e1 = u1 * (0.5 * u1 * u1 + h + b1 * b1);
+        const double e2 = r * u2 * (0.5 * u2 * u2 + h * p2 / r + b2 * b2 / r);
+        EXPECT_NEAR(e1, e2, 1e-9 * e1) << beta;
+    }
+    // Weak field: the hydro jump.
+    st::ShockConfig weak;
+    weak.beta = 1e10;
+    st::ShockConfig hydro;
+    EXPECT_NEAR(st::solve_jump(weak).compression, st::solve_jump(hydro).compression, 1e-8);
+}
+
+// The Mach 50 shock tube in 1D, hydro and with a weak transverse field
+// (beta 1e10), n = 200, to t = 0.4 / shock speed.
+TEST(StabilitySuite, MachFiftyShockTubeHoldsItsJump) {
+    namespace st = apps::shock_tube;
+    for (const bool weak_field : {false, true}) {
+        st::ShockConfig cfg;
+        cfg.mach = 50;
+        if (weak_field) cfg.beta = 1e10;
+        engine::Scene<1> scene;
+        scene.box = st::box<1>(cfg);
+        scene.eos = engine::Adiabatic{st::gamma};
+        scene.viscosity = engine::ViscosityCD10{{0.0, 1.0, 0.1}};
+        if (weak_field) scene.mhd = engine::MhdConfig{};
+        engine::Simulation<1> sim(scene, st::make_shock<1>(cfg, 1.2));
+        const auto jump = st::solve_jump(cfg);
+        const auto r = run_to(sim, 0.4 / jump.shock_speed);
+        const std::string name = weak_field ? "mach 50 beta 1e10" : "mach 50";
+        expect_common_checks(r, 1e-2, name);
+        const auto f = st::measure<1>(sim.particles(), sim.time(), cfg);
+        std::printf("%s: L1 %.4f, plateau %.4f, overshoot %.4f\n", name.c_str(), f.l1_density,
+                    f.plateau_error, f.overshoot);
+        // The post-shock plateau is the exact jump to 5 %; the ringing behind
+        // a strong shock stays below a quarter of it; L1 over [-0.5, 0.5]
+        // (the front is spread over ~2 h of the 0.4 it has travelled) < 0.1.
+        EXPECT_LT(f.plateau_error, 0.05) << name;
+        EXPECT_LT(f.overshoot, 0.25) << name;
+        EXPECT_LT(f.l1_density, 0.1) << name;
+    }
 }
 
 // The guard rail: a field with div B != 0 and no cleaning runs away past a
