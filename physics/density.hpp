@@ -103,7 +103,12 @@ DensityResult solve_density(std::size_t i, const std::uint32_t* nbr, std::size_t
         const double f = f_of(h, rho, drho);
         ++res.evaluations;
         const double fprime = -Dim * mh / detail::pow_dim<Dim>(h) / h - drho;
-        double h_new = fprime < 0 ? h - f / fprime : 1.2 * h;
+        // f' >= 0: rho falls faster than m (hfact/h)^d as h grows (a particle at
+        // the edge of a dense clump, its kernel reaching into the void). Newton
+        // then points the wrong way, and stepping up blindly walks h to the
+        // list's limit every time; the bisection brackets the root instead.
+        if (!(fprime < 0)) break;
+        double h_new = h - f / fprime;
         h_new = std::fmin(std::fmax(h_new, 0.8 * h), 1.2 * h);
         if (std::fabs(h_new - h) < p.tolerance * h) {
             res.converged = true;

@@ -90,6 +90,12 @@ CASES = [
     ("pairing-cubic-58", "sph-pairing", "--kernel cubic --hfact 1.2", "--n 32",
      ("paired_fraction", "fraction closer than 0.5 spacings at the default hfact"),
      {"expect": "degraded"}),
+    # Pressure equilibrium across a 1000:1 contact within 10 %: standard SPH
+    # (summation density) misses it at a 16^3 background, where about half
+    # the sphere's particles lie within 2 h of its surface.
+    ("dense-sphere-1000", "sph-dense-sphere", "--t-end 0.25", "--n 32 --t-end 0.25",
+     ("pressure_error_mean", "mean abs(P / P0 - 1), pressure equilibrium"),
+     {"accuracy_max": 0.1, "expect": "degraded"}),
     ("orszag-tang-t2", "sph-orszag-tang", "--n 64 --t-end 2 --dt-out 0.5", "--n 128 --t-end 2 --dt-out 0.5",
      None, {}),
     ("kelvin-helmholtz-t3", "sph-kelvin-helmholtz", "--n 64 --t-end 3 --dt-out 0.5",
@@ -170,6 +176,10 @@ def main():
         s, cached = run_case(a.bin, a.out, name, app, full, a.threads)
         bounds = dict(DEFAULT_BOUNDS, **{k: v for k, v in extra.items() if k != "expect"})
         result = checks(s, bounds)
+        if "accuracy_max" in extra and figure:
+            value = s.get("diagnostics", {}).get(figure[0])
+            result.append((figure[0], value, extra["accuracy_max"],
+                           value is not None and value < extra["accuracy_max"]))
         bad = [c for c in result if not c[3]]
         st = s.get("stability", {})
         verdict = "stable" if not bad else (

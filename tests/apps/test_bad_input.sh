@@ -45,7 +45,7 @@ expect_ok() { # expect_ok APP args...: exit 0
 
 apps="sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz sph-turbulence
       sph-sedov sph-noh sph-gresho sph-field-loop sph-pairing sph-mhd-blast
-      sph-shock-tube"
+      sph-shock-tube sph-dense-sphere"
 mhd_apps="sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-field-loop sph-mhd-blast"
 
 for app in $apps; do
@@ -225,6 +225,7 @@ expect_error sph-shock-tube "--mach: 1 is not in (1, 10000]" --mach 1
 expect_error sph-shock-tube "--plasma-beta 2;;--mhd" --plasma-beta 2
 expect_error sph-shock-tube "--perturbation 0.1;;--dim 1" --perturbation 0.1
 expect_error sph-shock-tube "--dim: 3 not in {1,2}" --dim 3
+expect_error sph-dense-sphere "--contrast: 100 is not allowed;;perfect cube" --contrast 100
 expect_ok sph-sedov --mhd --plasma-beta 1e10 --describe --out "$work/sedov-mhd"
 expect_ok sph-noh --mhd --describe --out "$work/noh-mhd"
 

@@ -73,6 +73,7 @@ replay field-loop sph-field-loop --n 16 --t-end 0.02 --dt-out 0.01 --resistivity
 replay pairing sph-pairing --n 8 --t-end 0.02 --dt-out 0.01 --kernel wendland-c4
 replay mhd-blast sph-mhd-blast --n 16 --t-end 0.002 --dt-out 0.001 --plasma-beta 2e-4
 replay shock-tube sph-shock-tube --dim 2 --n 40 --mach 10 --mhd --plasma-beta 1e-3 --perturbation 0.05
+replay dense-sphere sph-dense-sphere --n 8 --contrast 27 --t-end 0.01 --dt-out 0.005
 replay gresho sph-gresho --n 16 --t-end 0.02 --dt-out 0.01 --viscosity-switch tp
 
 # The Ryu-Jones case times are recorded, not the generic defaults.

@@ -47,6 +47,7 @@ check sph-pairing --n 8
 check sph-mhd-blast --n 16
 check sph-mhd-blast --n 16 --no-tensile-correction --no-cleaning
 check sph-shock-tube --n 40
+check sph-dense-sphere --n 8 --contrast 8
 check sph-shock-tube --n 40 --dim 2 --mhd --perturbation 0.05
 echo "test_dead_work: $runs scenes audited, $failures with dead work"
 [ $failures -eq 0 ]

@@ -3,6 +3,7 @@
 // converge, energy, pairing) and the case's own accuracy figure. Every bound
 // says where it comes from; a failed check names itself and the value.
 #include "apps/common/stability.hpp"
+#include "apps/dense_sphere/dense_sphere.hpp"
 #include "apps/field_loop/field_loop.hpp"
 #include "apps/gresho/gresho.hpp"
 #include "apps/mhd_blast/mhd_blast.hpp"
@@ -371,6 +372,32 @@ TEST(StabilitySuite, MachFiftyShockTubeHoldsItsJump) {
         EXPECT_LT(f.overshoot, 0.25) << name;
         EXPECT_LT(f.l1_density, 0.1) << name;
     }
+}
+
+// A static 1000:1 sphere in pressure equilibrium, 16^3 background (~21,000
+// particles), to t = 0.05 (below the sound-crossing time of one background h,
+// 0.06). Before the h solve fell back to bisection where f' >= 0 (a dense
+// particle at the sphere's edge, whose density falls as its kernel reaches
+// out), this run could not start: "smoothing lengths keep outgrowing the
+// neighbour lists".
+TEST(StabilitySuite, DenseSphereAtAThousandToOneStartsAndHolds) {
+    apps::dense_sphere::SphereConfig cfg;
+    engine::Scene<3> scene;
+    scene.box = apps::dense_sphere::box();
+    scene.eos = engine::Adiabatic{apps::dense_sphere::gamma};
+    engine::Simulation<3> sim(scene, apps::dense_sphere::make_sphere(cfg, 1.2));
+    const auto r = run_to(sim, 0.05);
+    const auto f = apps::dense_sphere::measure(sim, cfg);
+    std::printf("dense sphere 1000:1 t=0.05: P off %.3g mean, %.3g max; max |v| %.3g; radius "
+                "%.4f; neighbours %zu to %zu\n",
+                f.pressure_error_mean, f.pressure_error_max, f.velocity_max, f.radius,
+                f.neighbours_min, f.neighbours_max);
+    expect_common_checks(r, 1e-2, "dense sphere 1000:1");
+    // Nothing should move in less than a sound crossing of h: the sphere
+    // keeps its radius to within one background smoothing length.
+    EXPECT_NEAR(f.radius, cfg.radius, 1.2 / cfg.n);
+    // Every particle has neighbours (no h collapsed onto itself).
+    EXPECT_GE(f.neighbours_min, 20u);
 }
 
 // The guard rail: a field with div B != 0 and no cleaning runs away past a
