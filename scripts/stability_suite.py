@@ -96,6 +96,11 @@ CASES = [
     ("dense-sphere-1000", "sph-dense-sphere", "--t-end 0.25", "--n 32 --t-end 0.25",
      ("pressure_error_mean", "mean abs(P / P0 - 1), pressure equilibrium"),
      {"accuracy_max": 0.1, "expect": "degraded"}),
+    # Mach 10 isothermal shocks compress by M^2 ~ 100 within a smoothing
+    # length; particles there come within a few per cent of their local
+    # spacing (closest pair 0.022 at 16^3, 2 T).
+    ("turbulence-16-2T", "sph-turbulence", "--n 16 --t-end 2", "--n 32 --t-end 2",
+     ("mach_rms_final", "rms Mach number at the end (driven to ~10)"), {"expect": "degraded"}),
     ("orszag-tang-t2", "sph-orszag-tang", "--n 64 --t-end 2 --dt-out 0.5", "--n 128 --t-end 2 --dt-out 0.5",
      None, {}),
     ("kelvin-helmholtz-t3", "sph-kelvin-helmholtz", "--n 64 --t-end 3 --dt-out 0.5",
