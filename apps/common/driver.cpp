@@ -590,6 +590,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     auto output = [&]() {
         if (!opt_.no_snapshots)
             write_snapshot(snapshot_name(opt_.out, snap_index), sim, parameters_);
+        monitor.sample_separation(sim);
         nlohmann::json entry = {{"index", snap_index}, {"time", sim.time()}};
         if (on_output) on_output(sim, entry);
         outputs_.push_back(entry);

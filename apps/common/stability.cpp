@@ -1,7 +1,6 @@
 #include "apps/common/stability.hpp"
 
 #include "engine/checks.hpp"
-#include "engine/separation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -56,10 +55,22 @@ void StabilityMonitor<Dim>::sample(const engine::Simulation<Dim>& sim) {
         divb_weighted_ = weighted_divb_error(sim.particles());
         divb_weighted_max_ = std::max(divb_weighted_max_, divb_weighted_);
     }
-    const auto c = engine::closest_pair(sim);
+    // The pair walk costs about a tenth of a step (Sedov 32^3: 7 of 55 ms),
+    // so it runs every few steps (by step number: a restart samples the same
+    // steps), at every output and, for the report, at the end.
+    if (sim.steps() % separation_every == 0) sample_separation(sim);
+}
+
+template <int Dim>
+void StabilityMonitor<Dim>::sample_separation(const engine::Simulation<Dim>& sim) {
+    merge_separation(engine::closest_pair(sim), sim.time());
+}
+
+template <int Dim>
+void StabilityMonitor<Dim>::merge_separation(const engine::ClosestPair& c, double time) {
     if (c.id_a >= 0 && (min_separation_ < 0 || c.ratio < min_separation_)) {
         min_separation_ = c.ratio;
-        min_separation_time_ = sim.time();
+        min_separation_time_ = time;
         min_separation_ids_[0] = static_cast<double>(c.id_a);
         min_separation_ids_[1] = static_cast<double>(c.id_b);
     }
@@ -94,12 +105,16 @@ nlohmann::json StabilityMonitor<Dim>::report(const engine::Simulation<Dim>& sim,
         r["divb_error_weighted_max"] = divb_weighted_max_;
         r["divb_limit"] = divb_limit_;
     }
-    if (min_separation_ >= 0)
-        r["min_separation"] = {{"over_local_spacing", min_separation_},
-                               {"time", min_separation_time_},
+    // The last state is sampled for the report only, so that the saved
+    // record (the checkpoint's) is the same whether or not the run ends here.
+    StabilityMonitor last = *this;
+    last.sample_separation(sim);
+    if (last.min_separation_ >= 0)
+        r["min_separation"] = {{"over_local_spacing", last.min_separation_},
+                               {"time", last.min_separation_time_},
                                {"ids",
-                                {static_cast<std::int64_t>(min_separation_ids_[0]),
-                                 static_cast<std::int64_t>(min_separation_ids_[1])}}};
+                                {static_cast<std::int64_t>(last.min_separation_ids_[0]),
+                                 static_cast<std::int64_t>(last.min_separation_ids_[1])}}};
     return r;
 }
 

@@ -21,12 +21,14 @@
 //                     |B| falls from 1e-3 to 0) dominate the plain mean but
 //                     carry no weight here, so the guard rail reads this one
 //   min_separation    the smallest r_ab / local spacing of any interacting
-//                     pair (engine/separation.hpp), with its ids and time
+//                     pair (engine/separation.hpp), with its ids and time,
+//                     sampled every 8 steps, at every output and at the end
 //   h_bisections      h solves that fell back from Newton-Raphson to bisection
 //   h_reruns          steps repeated because h outgrew the neighbour lists
 //   finite            false when the run stopped on a NaN or Inf
 #pragma once
 
+#include "engine/separation.hpp"
 #include "engine/simulation.hpp"
 
 #include <nlohmann/json.hpp>
@@ -49,6 +51,10 @@ public:
     // After each step; throws engine::NumericalError naming the step, the time,
     // the value and the limit when the div B error has run away.
     void after_step(const engine::Simulation<Dim>& sim);
+    // The closest pair now (the driver calls it at every output; after_step
+    // samples it every `separation_every` steps).
+    void sample_separation(const engine::Simulation<Dim>& sim);
+    static constexpr std::size_t separation_every = 8;
     nlohmann::json report(const engine::Simulation<Dim>& sim, bool finite) const;
 
     // For checkpoints: the running extremes as named values.
@@ -59,6 +65,7 @@ public:
 
 private:
     void sample(const engine::Simulation<Dim>& sim);
+    void merge_separation(const engine::ClosestPair& c, double time);
 
     double divb_limit_;
     bool conservative_ = false; // energy_drift is meaningful
