@@ -32,6 +32,7 @@ struct DensityTally {
     std::size_t evaluations = 0;
     std::size_t bisections = 0; // solves where Newton-Raphson gave way to bisection
     long unconverged = -1;      // the first particle whose solve failed, or -1
+    long first_limited = -1;    // the first particle whose h wanted more than its list holds
     bool h_limited = false;     // some h wanted more than the lists hold: rebuild and rerun
 };
 
@@ -67,6 +68,7 @@ DensityTally density_block(const BlockContext<Dim>& ctx, const FieldView& v,
         tally.bisections += res.bisected ? 1 : 0;
         if (!res.converged && !res.h_limited && tally.unconverged < 0)
             tally.unconverged = static_cast<long>(i);
+        if (res.h_limited && tally.first_limited < 0) tally.first_limited = static_cast<long>(i);
         tally.h_limited |= res.h_limited;
     }
     return tally;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace engine {
@@ -161,6 +162,19 @@ void Simulation<Dim>::record_timings() {
     }
 }
 
+// ": particle id 12 wants h > 0.031 (its list reaches 0.078, 8 reruns)".
+template <int Dim>
+std::string Simulation<Dim>::outgrowing() const {
+    const long i = plan_.density_first_limited();
+    if (i < 0) return "";
+    const auto k = static_cast<std::size_t>(i);
+    std::ostringstream os;
+    os << ": particle id " << p_.ids()[k] << " wants h > " << p_.col(Field::smoothing_length)[k]
+       << " (its list reaches " << neighbours_.search_radius()[k] << " with "
+       << neighbours_.lists().count(k) << " candidates, after 8 rebuilds)";
+    return os.str();
+}
+
 template <int Dim>
 void Simulation<Dim>::run_graph() {
     plan_.prepare(); // idempotent: a rerun of the step finds the same state
@@ -185,7 +199,7 @@ void Simulation<Dim>::run_graph() {
         if (!plan_.h_limited()) break;
         if (attempt >= 8)
             throw NumericalError("smoothing lengths keep outgrowing the neighbour lists at step " +
-                                 std::to_string(steps_));
+                                 std::to_string(steps_) + outgrowing());
         // Every stage is idempotent within a step (it reads start-of-step
         // values, writes separate ones), so the step can simply run again.
         ++stats_.reruns;
@@ -201,7 +215,8 @@ void Simulation<Dim>::initialise() {
     rebuild_neighbours();
     for (int attempt = 0; !plan_.start(); ++attempt) { // rho first: B/rho from the initial B
         if (attempt >= 8)
-            throw NumericalError("smoothing lengths keep outgrowing the neighbour lists at start");
+            throw NumericalError("smoothing lengths keep outgrowing the neighbour lists at start" +
+                                 outgrowing());
         rebuild_neighbours();
     }
     integrator_.start(p_);

@@ -26,6 +26,7 @@
 #include "engine/timers.hpp"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace engine {
@@ -92,6 +93,7 @@ private:
     void refresh_columns();
     void rebuild_neighbours();
     void run_graph();
+    std::string outgrowing() const; // names the particle whose h outgrew its list
     void record_timings();
 
     Scene<Dim> scene_;

@@ -34,6 +34,7 @@ void StepPlan<Dim>::set_blocks(std::size_t blocks, std::size_t block_size, std::
     block_h_limited_.assign(blocks, 0);
     block_bisections_.assign(blocks, 0);
     block_unconverged_.assign(blocks, -1);
+    block_first_limited_.assign(blocks, -1);
     block_evals_.assign(blocks, 0);
 }
 
@@ -143,6 +144,7 @@ std::vector<Stage> StepPlan<Dim>::stages() {
                     block_evals_[b] = t.evaluations;
                     block_bisections_[b] = t.bisections;
                     block_unconverged_[b] = t.unconverged;
+                    block_first_limited_[b] = t.first_limited;
                     block_h_limited_[b] = t.h_limited;
                     for (const auto& [run, v] : hooks)
                         run(ctx, v);
@@ -261,10 +263,11 @@ bool StepPlan<Dim>::start() {
     std::visit(
         [&](auto kernel) {
             tbb::parallel_for(std::size_t(0), active_.size(), [&](std::size_t b) {
-                limited[b] = passes::density_block<Dim, decltype(kernel)>(
-                                 candidate_context(b), solve, s_.neighbours.search_radius(),
-                                 s_.neighbours.dmax(), s_.hfact, s_.h_tolerance)
-                                 .h_limited;
+                const auto t = passes::density_block<Dim, decltype(kernel)>(
+                    candidate_context(b), solve, s_.neighbours.search_radius(),
+                    s_.neighbours.dmax(), s_.hfact, s_.h_tolerance);
+                limited[b] = t.h_limited;
+                block_first_limited_[b] = t.first_limited;
             });
         },
         s_.kernel);
@@ -322,6 +325,13 @@ std::size_t StepPlan<Dim>::density_evaluations() const {
 template <int Dim>
 std::size_t StepPlan<Dim>::density_bisections() const {
     return std::accumulate(block_bisections_.begin(), block_bisections_.end(), std::size_t(0));
+}
+
+template <int Dim>
+long StepPlan<Dim>::density_first_limited() const {
+    for (const long i : block_first_limited_)
+        if (i >= 0) return i;
+    return -1;
 }
 
 template <int Dim>

@@ -68,6 +68,9 @@ public:
     // particle (block order) whose solve did not converge, or -1.
     std::size_t density_bisections() const;
     long density_unconverged() const;
+    // The first particle (block order) of the last density solve, in the
+    // graph or in start(), whose h wanted more than its list holds, or -1.
+    long density_first_limited() const;
     // Everyone who takes part in each stage, with their declarations
     // (for the dead-work audit and the stage table).
     const std::vector<std::pair<std::string, std::vector<Participant>>>& participants() const {
@@ -97,6 +100,7 @@ private:
     std::vector<std::size_t> block_evals_;
     std::vector<std::size_t> block_bisections_;
     std::vector<long> block_unconverged_;
+    std::vector<long> block_first_limited_;
 };
 
 extern template class StepPlan<1>;

@@ -160,7 +160,10 @@ DensityResult solve_density(std::size_t i, const std::uint32_t* nbr, std::size_t
     res.omega = 1.0 + h / (Dim * rho) * drho;
     // Reset h from rho so that rho(h) and rho_sum agree exactly.
     res.h = p.hfact * std::pow(m / rho, 1.0 / Dim);
-    if (res.h_limited) res.h = h;
+    // An h the list cannot hold is returned 20 % above the list's limit, so
+    // that the rebuild before the rerun searches further even with no skin
+    // (the search radius is R h (1 + skin)); the rerun then solves afresh.
+    if (res.h_limited) res.h = 1.2 * p.h_max;
     return res;
 }
 

@@ -400,6 +400,20 @@ TEST(StabilitySuite, DenseSphereAtAThousandToOneStartsAndHolds) {
     EXPECT_GE(f.neighbours_min, 20u);
 }
 
+// With no skin the search radius is R h exactly, so an h that must grow (the
+// Noh disc's free edge) is limited by its own list; the rerun must search
+// further, or the run stops at start ("keep outgrowing the neighbour lists").
+TEST(StabilitySuite, SmoothingLengthsGrowWithNoSkin) {
+    apps::noh::NohConfig cfg;
+    cfg.n = 20;
+    auto scene = noh_scene(cfg);
+    scene.numerics.skin = 0;
+    engine::Simulation<2> sim(scene, apps::noh::make_disc(cfg, 1.2));
+    const auto r = run_to(sim, 0.1);
+    EXPECT_TRUE(r["finite"].get<bool>());
+    EXPECT_GT(sim.stats().rebuilds, 1u);
+}
+
 // The guard rail: a field with div B != 0 and no cleaning runs away past a
 // tight limit, and the run stops with a message naming the limit.
 TEST(StabilitySuite, DivergenceRunawayStopsTheRunWithAMessage) {
