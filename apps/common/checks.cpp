@@ -119,6 +119,18 @@ void check_snapshot_count(const CommonOptions& opt) {
                                     "; give a larger --dt-out or raise --max-snapshots");
 }
 
+void check_mhd_variant(const CLI::App& app, const MhdOptions& mopt, bool mhd,
+                       const std::string& field_flag) {
+    if (mhd) {
+        check_mhd(app, mopt);
+        return;
+    }
+    const std::string why = "without --mhd (the run is not magnetised)";
+    refuse_if_set(app, field_flag, why);
+    for (const auto& f : mhd_flags())
+        refuse_if_set(app, f, why);
+}
+
 void check_mhd(const CLI::App& app, const MhdOptions& m) {
     check_switch(app, {"--resistivity-switch", m.resistivity_switch, "--alpha-b", "--alpha-b-min",
                        "--alpha-b-max", "pm05 and tp13", "", m.alpha_b_min, m.alpha_b_max, ""});

@@ -33,6 +33,10 @@ void check_common(const CLI::App& app, const CommonOptions& opt);
 void check_snapshot_count(const CommonOptions& opt);
 // The MHD flags, the same way.
 void check_mhd(const CLI::App& app, const MhdOptions& mopt);
+// An app whose MHD is a variant behind --mhd: with it, check_mhd; without it,
+// refuse `field_flag` (the field's own flag, such as --bx) and every MHD flag.
+void check_mhd_variant(const CLI::App& app, const MhdOptions& mopt, bool mhd,
+                       const std::string& field_flag);
 
 // Records a value an app resolved after parsing (a case's t-end) as the
 // option's default, so that config.toml, summary.json and the snapshots carry

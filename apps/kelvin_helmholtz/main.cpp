@@ -62,13 +62,7 @@ int main(int argc, char** argv) {
     apps::MhdOptions mopt;
     apps::add_mhd_options(app, mopt);
     app.callback([&] {
-        if (mhd) {
-            apps::check_mhd(app, mopt);
-        } else {
-            apps::refuse_if_set(app, "--bx", "without --mhd (the run is not magnetised)");
-            for (const auto& f : apps::mhd_flags())
-                apps::refuse_if_set(app, f, "without --mhd (the run is not magnetised)");
-        }
+        apps::check_mhd_variant(app, mopt, mhd, "--bx");
         apps::check_memory(1.5 * opt.n * opt.n, 2, opt);
     });
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {

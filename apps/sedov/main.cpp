@@ -44,13 +44,7 @@ int main(int argc, char** argv) {
     apps::add_mhd_options(app, mopt);
     app.callback([&] {
         cfg.n = opt.n;
-        if (mhd) {
-            apps::check_mhd(app, mopt);
-        } else {
-            apps::refuse_if_set(app, "--plasma-beta", "without --mhd (the run is not magnetised)");
-            for (const auto& f : apps::mhd_flags())
-                apps::refuse_if_set(app, f, "without --mhd (the run is not magnetised)");
-        }
+        apps::check_mhd_variant(app, mopt, mhd, "--plasma-beta");
         if (opt.n < 8 || opt.n % 2 != 0)
             throw std::invalid_argument("--n: " + std::to_string(opt.n) +
                                         " is not allowed; use an even number, at least 8");

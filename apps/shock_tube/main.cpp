@@ -75,13 +75,7 @@ int main(int argc, char** argv) {
     apps::MhdOptions mopt;
     apps::add_mhd_options(app, mopt);
     app.callback([&] {
-        if (mhd) {
-            apps::check_mhd(app, mopt);
-        } else {
-            apps::refuse_if_set(app, "--plasma-beta", "without --mhd (the run is not magnetised)");
-            for (const auto& f : apps::mhd_flags())
-                apps::refuse_if_set(app, f, "without --mhd (the run is not magnetised)");
-        }
+        apps::check_mhd_variant(app, mopt, mhd, "--plasma-beta");
         if (dim == 1)
             apps::refuse_if_set(app, "--perturbation",
                                 "with --dim 1 (a line has no slab to perturb)");
