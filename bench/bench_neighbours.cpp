@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     std::printf("%-5s %-3s %-8s %8s %8s %8s %8s %8s %8s %8s %8s  %s\n", "n", "thr", "what", "total",
-                "sort", "permute", "tree", "query", "merge", "halos", "other", "pairs/particle");
+                "sort", "permute", "tree", "query", "merge", "halos", "other",
+                "pairs/particle, particles/leaf");
     if (!snapshot.empty()) sizes = {0}; // one case: the snapshot
     for (int n : sizes)
         for (int threads : thread_counts) {
@@ -149,11 +150,13 @@ int main(int argc, char** argv) {
             std::printf("%-5d %-3d %-8s %8.3f %8s %8s %8.3f %8.3f %8.3f\n", n, threads, "kdtree",
                         kd_walls[kd_walls.size() / 2] * per, "-", "-", kd_phases.tree * per,
                         kd_phases.query * per, kd_phases.merge * per);
-            std::printf("%-5d %-3d %-8s %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f  %.1f\n", n,
-                        threads, "rebuild", walls[m] * per, q.sort * per, q.permute * per,
-                        q.search_phases.tree * per, q.search_phases.query * per,
-                        q.search_phases.merge * per, q.halos * per, (walls[m] - q.total()) * per,
-                        static_cast<double>(nm.lists().total()) / static_cast<double>(p.size()));
+            std::printf(
+                "%-5d %-3d %-8s %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f  %.1f, %.1f\n", n,
+                threads, "rebuild", walls[m] * per, q.sort * per, q.permute * per,
+                q.search_phases.tree * per, q.search_phases.query * per,
+                q.search_phases.merge * per, q.halos * per, (walls[m] - q.total()) * per,
+                static_cast<double>(nm.lists().total()) / static_cast<double>(p.size()),
+                static_cast<double>(p.size()) / static_cast<double>(q.search_phases.leaves));
             std::fflush(stdout);
         }
     std::printf("(wall microseconds per particle, median of %d; 'rebuild' is the engine's whole\n"

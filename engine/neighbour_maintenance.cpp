@@ -1,5 +1,7 @@
 #include "engine/neighbour_maintenance.hpp"
 
+#include "engine/morton.hpp"
+
 #include "physics/periodic.hpp"
 
 #include <tbb/parallel_for.h>
@@ -21,41 +23,21 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Interleaves the bits of quantised coordinates (Morton / Z order), so that
-// particles close in space are close in memory and blocks are compact.
-template <int Dim>
-std::uint64_t morton_key(const std::array<std::uint32_t, Dim>& c) {
-    constexpr int bits = Dim == 1 ? 63 : Dim == 2 ? 31 : 21;
-    std::uint64_t key = 0;
-    for (int b = bits - 1; b >= 0; --b)
-        for (int d = 0; d < Dim; ++d)
-            key = (key << 1) | ((c[d] >> b) & 1u);
-    return key;
-}
-
 // Into `order`, with `key` as scratch (both kept by the caller between sorts).
 template <int Dim>
 void morton_order(const Particles<Dim>& p, const Box<Dim>& box, std::vector<std::uint64_t>& key,
                   std::vector<std::uint32_t>& order) {
     const std::size_t n = p.size();
-    std::array<double, Dim> lo, span;
-    for (int d = 0; d < Dim; ++d) {
-        const double* x = p.col(Field::position, d);
-        const auto [mn, mx] = std::minmax_element(x, x + n);
-        lo[d] = box.periodic[d] ? box.lo[d] : *mn;
-        span[d] = std::max(box.periodic[d] ? box.length(d) : *mx - *mn, 1e-300);
-    }
-    constexpr int bits = Dim == 1 ? 63 : Dim == 2 ? 31 : 21;
-    const double scale = std::ldexp(1.0, std::min(bits, 31)) - 1.0;
+    std::array<const double*, Dim> pos;
+    for (int d = 0; d < Dim; ++d)
+        pos[d] = p.col(Field::position, d);
+    const MortonGrid<Dim> grid(box, pos, n);
     key.resize(n);
-    const auto pos = p.columns(Field::position);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        std::array<std::uint32_t, Dim> c;
-        for (int d = 0; d < Dim; ++d) {
-            const double s = std::clamp((pos[d][i] - lo[d]) / span[d], 0.0, 1.0);
-            c[d] = static_cast<std::uint32_t>(s * scale);
-        }
-        key[i] = Dim == 1 ? c[0] : morton_key<Dim>(c);
+        std::array<double, Dim> xi;
+        for (int d = 0; d < Dim; ++d)
+            xi[d] = pos[d][i];
+        key[i] = grid.key(xi);
     });
     order.resize(n);
     std::iota(order.begin(), order.end(), 0u);

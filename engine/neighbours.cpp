@@ -1,5 +1,8 @@
 #include "engine/neighbours.hpp"
 
+#include "engine/leaf_pairs.hpp"
+#include "engine/morton.hpp"
+
 #include "physics/periodic.hpp"
 
 #include <nanoflann.hpp>
@@ -181,14 +184,15 @@ NeighbourLists kdtree_neighbours(const Box<Dim>& box, const std::array<const dou
 // --- The chunk tree ---------------------------------------------------------
 //
 // The store is sorted along a space-filling curve, so consecutive particles
-// are close in space. Leaves are fixed runs of kLeaf consecutive particles;
-// each level above groups kFan consecutive nodes. A node keeps its bounding
-// box and the largest search radius inside it, so one walk per leaf finds
-// every leaf whose particles may be within max(r_a, r_b) of one of its own:
-// the lists come out symmetric and sorted, with no transposition.
+// are close in space. Leaves are runs of at most kLeaf consecutive particles
+// (cells of the curve's tree, see leaf_ranges); each level above groups kFan
+// consecutive nodes. A node keeps its bounding box and the largest search
+// radius inside it, so one walk per group of leaves finds every leaf whose
+// particles may be within max(r_a, r_b) of one of the group's: the lists come
+// out symmetric and sorted, with no transposition.
 namespace {
 
-constexpr std::size_t kLeaf = 16;
+constexpr auto kLeaf = static_cast<std::uint32_t>(kLeafSize);
 constexpr std::size_t kFan = 8;
 
 template <int Dim>
@@ -216,13 +220,84 @@ ChunkNode<Dim> node_from_bounds(const std::array<double, Dim>& lo,
     return node;
 }
 
+using LeafRange = std::pair<std::uint32_t, std::uint32_t>; // [first, last)
+
+// Cuts [first, last), whose keys share every bit above `shift`, into leaves:
+// the cells one level down, consecutive ones packed together while they fit
+// in a leaf, the cells too large for one cut again.
+template <int Dim>
+void split_cell(const std::uint64_t* key, std::uint32_t first, std::uint32_t last, int shift,
+                std::vector<LeafRange>& out) {
+    constexpr std::uint32_t children = 1u << Dim;
+    if (last - first <= kLeaf) {
+        out.push_back({first, last});
+        return;
+    }
+    if (shift == 0) { // coincident keys: plain runs
+        for (std::uint32_t a = first; a < last; a += kLeaf)
+            out.push_back({a, std::min<std::uint32_t>(last, a + kLeaf)});
+        return;
+    }
+    const int below = shift - Dim;
+    std::array<std::uint32_t, children + 1> cut;
+    cut[0] = first;
+    cut[children] = last;
+    for (std::uint32_t c = 1; c < children; ++c)
+        cut[c] = static_cast<std::uint32_t>(std::partition_point(key + cut[c - 1], key + last,
+                                                                 [&](std::uint64_t k) {
+                                                                     return ((k >> below) &
+                                                                             (children - 1)) < c;
+                                                                 }) -
+                                            key);
+    std::uint32_t c = 0;
+    while (c < children) {
+        if (cut[c + 1] - cut[c] > kLeaf) {
+            split_cell<Dim>(key, cut[c], cut[c + 1], below, out);
+            ++c;
+            continue;
+        }
+        const std::uint32_t start = cut[c];
+        while (c < children && cut[c + 1] - start <= kLeaf)
+            ++c;
+        if (cut[c] > start) out.push_back({start, cut[c]});
+    }
+}
+
+// Leaves of at most kLeaf consecutive particles. On a store sorted along the
+// Morton curve (as NeighbourMaintenance leaves it) they are cells of the tree
+// the keys imply, small sibling cells packed together: a fixed run of 16 would
+// straddle the curve's jumps, and where the density varies its box would be
+// many times too large (on a 64^3 Mach 10 turbulence state, 1.8x the pairs to
+// test). On any other order, fixed runs: still correct, only slower.
+template <int Dim>
+std::vector<LeafRange> leaf_ranges(const Box<Dim>& box, const std::array<const double*, Dim>& x,
+                                   std::size_t n, std::vector<std::uint64_t>& key) {
+    const MortonGrid<Dim> grid(box, x, n);
+    key.resize(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        std::array<double, Dim> xi;
+        for (int d = 0; d < Dim; ++d)
+            xi[d] = x[d][i];
+        key[i] = grid.key(xi);
+    });
+    std::vector<LeafRange> leaves;
+    leaves.reserve(n / 8 + 1);
+    const auto count = static_cast<std::uint32_t>(n);
+    if (std::is_sorted(key.begin(), key.end()))
+        split_cell<Dim>(key.data(), 0, count, MortonGrid<Dim>::key_bits, leaves);
+    else
+        for (std::uint32_t a = 0; a < count; a += kLeaf)
+            leaves.push_back({a, std::min<std::uint32_t>(count, a + kLeaf)});
+    return leaves;
+}
+
 template <int Dim>
 ChunkLevels<Dim> build_chunk_tree(const std::array<const double*, Dim>& x, const double* radius,
-                                  std::size_t n) {
+                                  const std::vector<LeafRange>& ranges) {
     ChunkLevels<Dim> levels(1);
-    levels[0].resize((n + kLeaf - 1) / kLeaf);
+    levels[0].resize(ranges.size());
     tbb::parallel_for(std::size_t(0), levels[0].size(), [&](std::size_t k) {
-        const std::size_t first = k * kLeaf, last = std::min(n, first + kLeaf);
+        const auto [first, last] = ranges[k];
         std::array<double, Dim> lo, hi;
         lo.fill(std::numeric_limits<double>::infinity());
         hi.fill(-std::numeric_limits<double>::infinity());
@@ -234,8 +309,7 @@ ChunkLevels<Dim> build_chunk_tree(const std::array<const double*, Dim>& x, const
             }
             rmax = std::max(rmax, radius[i]);
         }
-        levels[0][k] = node_from_bounds<Dim>(lo, hi, rmax, static_cast<std::uint32_t>(first),
-                                             static_cast<std::uint32_t>(last));
+        levels[0][k] = node_from_bounds<Dim>(lo, hi, rmax, first, last);
     });
     while (levels.back().size() > 1) {
         const auto& below = levels.back();
@@ -275,9 +349,10 @@ double box_gap2(const std::array<double, Dim>& ca, const std::array<double, Dim>
     return g2;
 }
 
-// Leaves that may hold a neighbour of a particle of `leaf`, in index order.
+// Leaves that may hold a neighbour of a particle of node `near` (a leaf or a
+// group of them), in index order.
 template <int Dim>
-void candidate_leaves(const ChunkLevels<Dim>& levels, const ChunkNode<Dim>& leaf,
+void candidate_leaves(const ChunkLevels<Dim>& levels, const ChunkNode<Dim>& near,
                       const physics::PeriodicWrap<Dim>& wrap, std::vector<std::uint32_t>& out) {
     out.clear();
     struct Item {
@@ -291,8 +366,8 @@ void candidate_leaves(const ChunkLevels<Dim>& levels, const ChunkNode<Dim>& leaf
         const Item it = stack.back();
         stack.pop_back();
         const ChunkNode<Dim>& node = levels[it.level][it.node];
-        const double reach = std::max(leaf.rmax, node.rmax);
-        if (box_gap2<Dim>(leaf.centre, leaf.half, node.centre, node.half, wrap) >= reach * reach)
+        const double reach = std::max(near.rmax, node.rmax);
+        if (box_gap2<Dim>(near.centre, near.half, node.centre, node.half, wrap) >= reach * reach)
             continue;
         if (it.level == 0) {
             out.push_back(it.node);
@@ -301,6 +376,107 @@ void candidate_leaves(const ChunkLevels<Dim>& levels, const ChunkNode<Dim>& leaf
         for (std::uint32_t c = node.last; c-- > node.first;) // pushed backwards: popped in order
             stack.push_back({it.level - 1, c});
     }
+}
+
+// Leaf boxes as columns, so that one query tests them all in a vector loop.
+template <int Dim>
+struct BoxColumns {
+    std::array<std::vector<double>, Dim> centre, half;
+    std::vector<double> rmax;
+    std::vector<std::uint32_t> leaf;
+    std::size_t size() const { return leaf.size(); }
+    void resize(std::size_t m) {
+        for (int d = 0; d < Dim; ++d) {
+            centre[d].resize(m);
+            half[d].resize(m);
+        }
+        rmax.resize(m);
+        leaf.resize(m);
+    }
+    void set(std::size_t c, std::uint32_t k, const ChunkNode<Dim>& node) {
+        for (int d = 0; d < Dim; ++d) {
+            centre[d][c] = node.centre[d];
+            half[d][c] = node.half[d];
+        }
+        rmax[c] = node.rmax;
+        leaf[c] = k;
+    }
+    void set(std::size_t c, const BoxColumns& from, std::size_t k) {
+        for (int d = 0; d < Dim; ++d) {
+            centre[d][c] = from.centre[d][k];
+            half[d][c] = from.half[d][k];
+        }
+        rmax[c] = from.rmax[k];
+        leaf[c] = from.leaf[k];
+    }
+};
+
+// flag[c] = 1 where box c comes within max(reach, rmax_c) of the query box
+// (centre q, half widths qh; zero for a point), else 0. Widened by 1e-12
+// relative so that rounding never drops a box: boxes only select candidates,
+// and every pair is then tested exactly.
+template <int Dim>
+void mark_within_reach(const BoxColumns<Dim>& boxes, const std::array<double, Dim>& q,
+                       const std::array<double, Dim>& qh, double reach,
+                       const physics::PeriodicWrap<Dim>& wrap, std::uint32_t* flag) {
+    const std::size_t m = boxes.size();
+    std::array<const double*, Dim> c, h;
+    for (int d = 0; d < Dim; ++d) {
+        c[d] = boxes.centre[d].data();
+        h[d] = boxes.half[d].data();
+    }
+    const double* rmax = boxes.rmax.data();
+    const double widen = 1.0 + 1e-12;
+#pragma omp simd
+    for (std::size_t k = 0; k < m; ++k) {
+        double g2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+            // max, not a branch: branch-free without AVX too
+            const double gap =
+                std::max(std::fabs(wrap.apply(q[d] - c[d][k], d)) - h[d][k] - qh[d], 0.0);
+            g2 += gap * gap;
+        }
+        const double r = (reach > rmax[k] ? reach : rmax[k]) * widen;
+        flag[k] = static_cast<std::uint32_t>(g2 < r * r);
+    }
+}
+
+// For a particle at q with search radius `reach`: flag[c] = 1 where leaf c
+// comes within reach (as mark_within_reach), plus 2 where some pair with it
+// may need the periodic minimum image. Without that bit every separation is
+// already the minimum image, and the pair test may skip the wrap: the same
+// bits, since the wrap would leave each separation unchanged.
+template <int Dim>
+void mark_leaves_near_point(const BoxColumns<Dim>& boxes, const std::array<double, Dim>& q,
+                            double reach, const physics::PeriodicWrap<Dim>& wrap,
+                            std::uint32_t* flag) {
+    mark_within_reach<Dim>(boxes, q, {}, reach, wrap, flag);
+    const std::size_t m = boxes.size();
+    for (int d = 0; d < Dim; ++d) {
+        if (!(wrap.length[d] > 0)) continue;
+        const double* c = boxes.centre[d].data();
+        const double* h = boxes.half[d].data();
+        // |q - x_b| <= |q - c| + h for every b in the box, with room for rounding.
+        const double safe = wrap.half[d] * (1.0 - 1e-9);
+        const double qd = q[d];
+#pragma omp simd
+        for (std::size_t k = 0; k < m; ++k) {
+            const double far = std::fabs(qd - c[k]) + h[k];
+            flag[k] |= static_cast<std::uint32_t>(far >= safe) << 1;
+        }
+    }
+}
+
+// The boxes of `from` flagged, in order, into `to` (branch-free).
+template <int Dim>
+void keep_flagged(const BoxColumns<Dim>& from, const std::uint32_t* flag, BoxColumns<Dim>& to) {
+    to.resize(from.size());
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < from.size(); ++k) {
+        to.set(kept, from, k);
+        kept += flag[k];
+    }
+    to.resize(kept);
 }
 
 } // namespace
@@ -328,90 +504,69 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
         return;
     }
     const physics::PeriodicWrap<Dim> wrap(box_.periods());
-    const ChunkLevels<Dim> levels = build_chunk_tree<Dim>(x, radius, n);
+    const ChunkLevels<Dim> levels =
+        build_chunk_tree<Dim>(x, radius, leaf_ranges<Dim>(box_, x, n, key_scratch_));
     times.tree = lap();
+    times.leaves = levels[0].size();
 
     // Per leaf: its particles' lists, back to back; counts go to offset[i + 1].
     const auto& leaves = levels[0];
     auto& found = scratch_; // kept between builds: no fresh pages to fault in
     found.resize(leaves.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 4), [&](const auto& r) {
-        std::vector<std::uint32_t> near;
-        // The near leaves' boxes as columns, so each particle tests them all in one vector loop.
-        std::array<std::vector<double>, Dim> near_centre, near_half;
-        std::vector<double> near_rmax;
-        std::vector<std::int64_t> hit;
-        for (std::size_t a = r.begin(); a != r.end(); ++a) {
-            candidate_leaves<Dim>(levels, leaves[a], wrap, near);
-            const std::size_t nn = near.size();
-            for (int d = 0; d < Dim; ++d) {
-                near_centre[d].resize(nn);
-                near_half[d].resize(nn);
-            }
-            near_rmax.resize(nn);
-            hit.resize(nn);
-            for (std::size_t c = 0; c < nn; ++c) {
-                const ChunkNode<Dim>& leaf = leaves[near[c]];
-                for (int d = 0; d < Dim; ++d) {
-                    near_centre[d][c] = leaf.centre[d];
-                    near_half[d][c] = leaf.half[d];
-                }
-                near_rmax[c] = leaf.rmax;
-            }
-            auto& out = found[a];
-            out.clear();
-            for (std::uint32_t i = leaves[a].first; i < leaves[a].last; ++i) {
-                std::array<double, Dim> xi;
-                for (int d = 0; d < Dim; ++d)
-                    xi[d] = x[d][i];
-                const double ri = radius[i];
-                const std::size_t start = out.size();
-#pragma omp simd
-                for (std::size_t c = 0; c < nn; ++c) {
-                    double g2 = 0;
-                    for (int d = 0; d < Dim; ++d) {
-                        // max, not a branch: branch-free without AVX too
-                        const double gap = std::max(
-                            std::fabs(wrap.apply(xi[d] - near_centre[d][c], d)) - near_half[d][c],
-                            0.0);
-                        g2 += gap * gap;
-                    }
-                    const double reach = std::max(ri, near_rmax[c]);
-                    hit[c] = static_cast<std::int64_t>(g2 < reach * reach);
-                }
-                for (std::size_t c = 0; c < nn; ++c) {
-                    if (!hit[c]) continue;
-                    const ChunkNode<Dim>& leaf = leaves[near[c]];
-                    // Same test as brute force: r_ab^2 < max(r_a, r_b)^2, self
-                    // excluded; a vector loop for the mask, then a branch-free append.
-                    const std::uint32_t j0 = leaf.first;
-                    const std::size_t nj = leaf.last - leaf.first;
-                    std::array<const double*, Dim> xj; // contiguous: plain vector loads
+    // One tree walk per group of kFan leaves (the level above them), then
+    // each leaf filters the group's candidates, and each particle its leaf's:
+    // vector loops over columns instead of a branchy walk per leaf.
+    const auto& groups = levels.size() > 1 ? levels[1] : levels[0];
+    const bool groups_are_leaves = levels.size() == 1;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups.size(), 1), [&](const auto& r) {
+        std::vector<std::uint32_t> walked, flag, hit, hit_wraps;
+        BoxColumns<Dim> group_near, near;
+        const physics::PeriodicWrap<Dim> open; // no period: the identity
+        for (std::size_t g = r.begin(); g != r.end(); ++g) {
+            candidate_leaves<Dim>(levels, groups[g], wrap, walked);
+            group_near.resize(walked.size());
+            for (std::size_t c = 0; c < walked.size(); ++c)
+                group_near.set(c, walked[c], leaves[walked[c]]);
+            const std::size_t a0 = groups_are_leaves ? g : groups[g].first;
+            const std::size_t a1 = groups_are_leaves ? g + 1 : groups[g].last;
+            for (std::size_t a = a0; a < a1; ++a) {
+                const ChunkNode<Dim>& own = leaves[a];
+                flag.resize(group_near.size());
+                mark_within_reach<Dim>(group_near, own.centre, own.half, own.rmax, wrap,
+                                       flag.data());
+                keep_flagged<Dim>(group_near, flag.data(), near);
+                const std::size_t nn = near.size();
+                flag.resize(nn);
+                hit.resize(nn);
+                hit_wraps.resize(nn);
+                LeafOutput& out = found[a];
+                out.used = 0;
+                for (std::uint32_t i = own.first; i < own.last; ++i) {
+                    std::array<double, Dim> xi;
                     for (int d = 0; d < Dim; ++d)
-                        xj[d] = x[d] + j0;
-                    const double* rj = radius + j0;
-                    std::int64_t keep[kLeaf];
-#pragma omp simd
-                    for (std::size_t k = 0; k < nj; ++k) {
-                        double r2 = 0;
-                        for (int d = 0; d < Dim; ++d) {
-                            const double dx = wrap.apply(xi[d] - xj[d][k], d);
-                            r2 += dx * dx;
-                        }
-                        const double rr = std::max(ri, rj[k]);
-                        keep[k] = static_cast<std::int64_t>(r2 < rr * rr);
+                        xi[d] = x[d][i];
+                    const double ri = radius[i];
+                    mark_leaves_near_point<Dim>(near, xi, ri, wrap, flag.data());
+                    std::size_t nh = 0; // the leaves met, as a list: no unpredictable branches
+                    for (std::size_t c = 0; c < nn; ++c) {
+                        hit[nh] = near.leaf[c];
+                        hit_wraps[nh] = flag[c] >> 1;
+                        nh += flag[c] & 1u;
                     }
-                    if (i >= j0 && i < j0 + nj) keep[i - j0] = 0;
-                    std::size_t pos = out.size();
-                    out.resize(pos + nj);
-                    std::uint32_t* buf = out.data();
-                    for (std::uint32_t k = 0; k < nj; ++k) {
-                        buf[pos] = j0 + k;
-                        pos += static_cast<std::size_t>(keep[k]);
+                    const std::size_t start = out.used;
+                    if (out.slots.size() < start + nh * kLeaf)
+                        out.slots.resize(2 * (start + nh * kLeaf));
+                    std::uint32_t* slots = out.slots.data();
+                    std::size_t used = start;
+                    for (std::size_t c = 0; c < nh; ++c) {
+                        const ChunkNode<Dim>& leaf = leaves[hit[c]];
+                        used += leaf_neighbours<Dim>(
+                            xi, ri, i, leaf_span<Dim>(x, radius, leaf.first, leaf.last),
+                            hit_wraps[c] ? wrap : open, slots + used);
                     }
-                    out.resize(pos);
+                    out.used = used;
+                    lists.offset[i + 1] = used - start;
                 }
-                lists.offset[i + 1] = out.size() - start;
             }
         }
     });
@@ -420,8 +575,8 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
         lists.offset[i + 1] += lists.offset[i];
     lists.index.resize(lists.offset[n]);
     tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t a) {
-        std::copy(found[a].begin(), found[a].end(),
-                  lists.index.begin() + static_cast<long>(lists.offset[leaves[a].first]));
+        std::copy_n(found[a].slots.begin(), found[a].used,
+                    lists.index.begin() + static_cast<long>(lists.offset[leaves[a].first]));
     });
     times.merge = lap();
     if (profile) *profile = times;

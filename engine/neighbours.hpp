@@ -42,9 +42,11 @@ struct NeighbourLists {
     std::size_t total() const { return index.size(); }
 };
 
-// Wall seconds of the phases of one search.
+// Wall seconds of the phases of one search, and its number of leaves (more
+// than n / 16 when the store is sorted along the curve: cells, not runs).
 struct SearchProfile {
     double tree = 0, query = 0, merge = 0;
+    std::size_t leaves = 0;
 };
 
 template <int Dim>
@@ -63,8 +65,14 @@ public:
                NeighbourLists& out, SearchProfile* profile = nullptr) const;
 
 private:
+    // One leaf's lists, back to back, in slots[0, used); slots may be longer.
+    struct LeafOutput {
+        std::vector<std::uint32_t> slots;
+        std::size_t used = 0;
+    };
     Box<Dim> box_;
-    mutable std::vector<std::vector<std::uint32_t>> scratch_; // per leaf
+    mutable std::vector<LeafOutput> scratch_;        // per leaf
+    mutable std::vector<std::uint64_t> key_scratch_; // Morton keys of the positions
 };
 
 // The same lists from nanoflann's KD-tree with periodic images (the engine's

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <numeric>
 #include <random>
 
 namespace {
@@ -102,6 +104,74 @@ TEST(Neighbours, ChunkTreeMatchesKdTreeAndBruteForceOnASortedClumpyCloud) {
     ASSERT_EQ(nm.lists().index, brute.index);
     ASSERT_EQ(kd.index, brute.index);
     EXPECT_GT(nm.lists().total(), 20 * n);
+}
+
+// On a store sorted along the curve the leaves are the curve's cells (more of
+// them than runs of 16), and the lists stay exact: clumps, voids and a stack
+// of coincident particles (more than a leaf holds at one key), in 1D, 2D, 3D.
+template <int Dim>
+void expect_exact_lists_from_curve_cells(unsigned seed) {
+    engine::Box<Dim> box;
+    for (int d = 0; d < Dim; ++d) {
+        box.lo[d] = 0.0;
+        box.hi[d] = 1.0;
+        box.periodic[d] = d != 1; // one open axis from 2D on
+    }
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> clump(0.0, 0.02);
+    const std::size_t n = Dim == 1 ? 600 : 3000;
+    const double h_void = Dim == 1 ? 0.004 : Dim == 2 ? 0.03 : 0.1; // ~1.2 void spacings
+    engine::Particles<Dim> p(n, {engine::Field::position, engine::Field::smoothing_length});
+    for (std::size_t i = 0; i < n; ++i) {
+        const int kind = static_cast<int>(i % 10); // 0: coincident, 1-4: clump, 5-9: void
+        for (int d = 0; d < Dim; ++d) {
+            double v = kind == 0 ? 0.3 : kind < 5 ? 0.7 + clump(rng) : u(rng);
+            p.col(engine::Field::position, d)[i] = v - std::floor(v);
+        }
+        p.col(engine::Field::smoothing_length)[i] = kind == 0  ? 0.1 * h_void
+                                                    : kind < 5 ? 0.2 * h_void
+                                                               : h_void;
+    }
+    engine::NeighbourMaintenance<Dim> nm(box, 2.0, 0.3, 64);
+    nm.rebuild(p);
+    EXPECT_GT(nm.last_profile().search_phases.leaves, (n + 15) / 16);
+    std::array<const double*, Dim> x;
+    for (int d = 0; d < Dim; ++d)
+        x[d] = nm.build_positions()[d].data();
+    const auto brute = engine::brute_force_neighbours<Dim>(box, x, nm.search_radii().data(), n);
+    ASSERT_EQ(nm.lists().offset, brute.offset);
+    ASSERT_EQ(nm.lists().index, brute.index);
+    EXPECT_GT(nm.lists().total(), 4 * n);
+
+    // The same cloud in store order shuffled: runs of 16, the same lists.
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::shuffle(order.begin(), order.end(), rng);
+    std::array<std::vector<double>, Dim> xs;
+    std::vector<double> rs(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int d = 0; d < Dim; ++d)
+            xs[d].push_back(x[d][order[i]]);
+        rs[i] = nm.search_radii()[order[i]];
+    }
+    std::array<const double*, Dim> xsp;
+    for (int d = 0; d < Dim; ++d)
+        xsp[d] = xs[d].data();
+    engine::SearchProfile profile;
+    const auto shuffled = engine::NeighbourSearch<Dim>(box).build(xsp, rs.data(), n, &profile);
+    EXPECT_EQ(profile.leaves, (n + 15) / 16);
+    EXPECT_EQ(shuffled.index, engine::brute_force_neighbours<Dim>(box, xsp, rs.data(), n).index);
+}
+
+TEST(Neighbours, ExactListsFromCurveCells1D) {
+    expect_exact_lists_from_curve_cells<1>(21);
+}
+TEST(Neighbours, ExactListsFromCurveCells2D) {
+    expect_exact_lists_from_curve_cells<2>(22);
+}
+TEST(Neighbours, ExactListsFromCurveCells3D) {
+    expect_exact_lists_from_curve_cells<3>(23);
 }
 
 TEST(Neighbours, SameListsForAnyThreadCount) {
