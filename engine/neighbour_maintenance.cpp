@@ -142,14 +142,13 @@ void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
         std::vector<char> mark(nb, 0);
         mark[b] = 1;
         for (std::size_t i = b * block_size_; i < std::min(n, (b + 1) * block_size_); ++i) {
-            // Sorted lists: one division per block met, not one per pair.
-            std::size_t end_of_block = 0;
-            for (auto j : lists_.of(i))
-                if (j >= end_of_block) {
-                    const std::size_t c = j / block_size_;
-                    mark[c] = 1;
-                    end_of_block = (c + 1) * block_size_;
-                }
+            // Sorted lists: one search per block met, not a test per pair.
+            const auto list = lists_.of(i);
+            for (auto j = list.begin(); j != list.end();) {
+                const std::size_t c = *j / block_size_;
+                mark[c] = 1;
+                j = std::lower_bound(j, list.end(), (c + 1) * block_size_);
+            }
         }
         for (std::size_t c = 0; c < nb; ++c)
             if (mark[c]) halos_[b].push_back(static_cast<std::uint32_t>(c));

@@ -272,18 +272,23 @@ void split_cell(const std::uint64_t* key, std::uint32_t first, std::uint32_t las
 template <int Dim>
 std::vector<LeafRange> leaf_ranges(const Box<Dim>& box, const std::array<const double*, Dim>& x,
                                    std::size_t n, std::vector<std::uint64_t>& key) {
-    const MortonGrid<Dim> grid(box, x, n);
-    key.resize(n);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        std::array<double, Dim> xi;
-        for (int d = 0; d < Dim; ++d)
-            xi[d] = x[d][i];
-        key[i] = grid.key(xi);
-    });
     std::vector<LeafRange> leaves;
     leaves.reserve(n / 8 + 1);
     const auto count = static_cast<std::uint32_t>(n);
-    if (std::is_sorted(key.begin(), key.end()))
+    // On a line the sorted store's runs are intervals already: no jumps to cut at.
+    bool sorted = false;
+    if constexpr (Dim > 1) {
+        const MortonGrid<Dim> grid(box, x, n);
+        key.resize(n);
+        tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+            std::array<double, Dim> xi;
+            for (int d = 0; d < Dim; ++d)
+                xi[d] = x[d][i];
+            key[i] = grid.key(xi);
+        });
+        sorted = std::is_sorted(key.begin(), key.end());
+    }
+    if (sorted)
         split_cell<Dim>(key.data(), 0, count, MortonGrid<Dim>::key_bits, leaves);
     else
         for (std::uint32_t a = 0; a < count; a += kLeaf)
@@ -519,7 +524,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
     const auto& groups = levels.size() > 1 ? levels[1] : levels[0];
     const bool groups_are_leaves = levels.size() == 1;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups.size(), 1), [&](const auto& r) {
-        std::vector<std::uint32_t> walked, flag, hit, hit_wraps;
+        std::vector<std::uint32_t> walked, flag, hit, hit_wraps, particle_slots;
         BoxColumns<Dim> group_near, near;
         const physics::PeriodicWrap<Dim> open; // no period: the identity
         for (std::size_t g = r.begin(); g != r.end(); ++g) {
@@ -539,8 +544,8 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                 flag.resize(nn);
                 hit.resize(nn);
                 hit_wraps.resize(nn);
-                LeafOutput& out = found[a];
-                out.used = 0;
+                std::vector<std::uint32_t>& out = found[a];
+                out.clear();
                 for (std::uint32_t i = own.first; i < own.last; ++i) {
                     std::array<double, Dim> xi;
                     for (int d = 0; d < Dim; ++d)
@@ -553,19 +558,19 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                         hit_wraps[nh] = flag[c] >> 1;
                         nh += flag[c] & 1u;
                     }
-                    const std::size_t start = out.used;
-                    if (out.slots.size() < start + nh * kLeaf)
-                        out.slots.resize(2 * (start + nh * kLeaf));
-                    std::uint32_t* slots = out.slots.data();
-                    std::size_t used = start;
+                    // Room for every candidate here (the kernel writes whole
+                    // leaves), then only the neighbours to the leaf's lists.
+                    if (particle_slots.size() < nh * kLeaf) particle_slots.resize(nh * kLeaf);
+                    std::uint32_t* slots = particle_slots.data();
+                    std::size_t used = 0;
                     for (std::size_t c = 0; c < nh; ++c) {
                         const ChunkNode<Dim>& leaf = leaves[hit[c]];
                         used += leaf_neighbours<Dim>(
                             xi, ri, i, leaf_span<Dim>(x, radius, leaf.first, leaf.last),
                             hit_wraps[c] ? wrap : open, slots + used);
                     }
-                    out.used = used;
-                    lists.offset[i + 1] = used - start;
+                    out.insert(out.end(), slots, slots + used);
+                    lists.offset[i + 1] = used;
                 }
             }
         }
@@ -575,8 +580,8 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
         lists.offset[i + 1] += lists.offset[i];
     lists.index.resize(lists.offset[n]);
     tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t a) {
-        std::copy_n(found[a].slots.begin(), found[a].used,
-                    lists.index.begin() + static_cast<long>(lists.offset[leaves[a].first]));
+        std::copy(found[a].begin(), found[a].end(),
+                  lists.index.begin() + static_cast<long>(lists.offset[leaves[a].first]));
     });
     times.merge = lap();
     if (profile) *profile = times;

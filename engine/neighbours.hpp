@@ -65,14 +65,9 @@ public:
                NeighbourLists& out, SearchProfile* profile = nullptr) const;
 
 private:
-    // One leaf's lists, back to back, in slots[0, used); slots may be longer.
-    struct LeafOutput {
-        std::vector<std::uint32_t> slots;
-        std::size_t used = 0;
-    };
     Box<Dim> box_;
-    mutable std::vector<LeafOutput> scratch_;        // per leaf
-    mutable std::vector<std::uint64_t> key_scratch_; // Morton keys of the positions
+    mutable std::vector<std::vector<std::uint32_t>> scratch_; // per leaf: its lists
+    mutable std::vector<std::uint64_t> key_scratch_;          // Morton keys of the positions
 };
 
 // The same lists from nanoflann's KD-tree with periodic images (the engine's

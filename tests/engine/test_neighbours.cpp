@@ -107,7 +107,7 @@ TEST(Neighbours, ChunkTreeMatchesKdTreeAndBruteForceOnASortedClumpyCloud) {
 }
 
 // On a store sorted along the curve the leaves are the curve's cells (more of
-// them than runs of 16), and the lists stay exact: clumps, voids and a stack
+// them than runs of 16; on a line, runs), and the lists stay exact: clumps, voids and a stack
 // of coincident particles (more than a leaf holds at one key), in 1D, 2D, 3D.
 template <int Dim>
 void expect_exact_lists_from_curve_cells(unsigned seed) {
@@ -135,7 +135,9 @@ void expect_exact_lists_from_curve_cells(unsigned seed) {
     }
     engine::NeighbourMaintenance<Dim> nm(box, 2.0, 0.3, 64);
     nm.rebuild(p);
-    EXPECT_GT(nm.last_profile().search_phases.leaves, (n + 15) / 16);
+    if (Dim > 1) {
+        EXPECT_GT(nm.last_profile().search_phases.leaves, (n + 15) / 16);
+    }
     std::array<const double*, Dim> x;
     for (int d = 0; d < Dim; ++d)
         x[d] = nm.build_positions()[d].data();
