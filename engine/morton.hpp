@@ -4,14 +4,18 @@
 //
 //   engine::MortonGrid<3> grid(box, x, n);   // quantisation of this box
 //   std::uint64_t k = grid.key({x0, y0, z0});  // key_bits significant bits
+//   engine::morton_keys<3>(box, x, n, keys);   // every point's
 #pragma once
 
 #include "engine/neighbours.hpp"
+
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace engine {
 
@@ -40,12 +44,49 @@ struct MortonGrid {
             c[d] =
                 static_cast<std::uint32_t>(std::clamp((p[d] - lo[d]) / span[d], 0.0, 1.0) * scale);
         if constexpr (Dim == 1) return c[0];
+        // Bit b of axis d goes to bit Dim b + (Dim - 1 - d).
         std::uint64_t k = 0;
-        for (int b = bits - 1; b >= 0; --b)
-            for (int d = 0; d < Dim; ++d)
-                k = (k << 1) | ((c[d] >> b) & 1u);
+        for (int d = 0; d < Dim; ++d)
+            k |= spread(c[d]) << (Dim - 1 - d);
         return k;
     }
+
+    // The low `bits` bits of c moved to every Dim-th bit (bit b to bit Dim b),
+    // by the usual shift-and-mask steps: a few operations instead of a loop
+    // over the bits (which made the keys a third of a 2D rebuild).
+    static std::uint64_t spread(std::uint32_t c) {
+        std::uint64_t v = c;
+        if constexpr (Dim == 3) {
+            v &= 0x1fffffULL;
+            v = (v | v << 32) & 0x1f00000000ffffULL;
+            v = (v | v << 16) & 0x1f0000ff0000ffULL;
+            v = (v | v << 8) & 0x100f00f00f00f00fULL;
+            v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+            v = (v | v << 2) & 0x1249249249249249ULL;
+        } else if constexpr (Dim == 2) {
+            v &= 0x7fffffffULL;
+            v = (v | v << 16) & 0x0000ffff0000ffffULL;
+            v = (v | v << 8) & 0x00ff00ff00ff00ffULL;
+            v = (v | v << 4) & 0x0f0f0f0f0f0f0f0fULL;
+            v = (v | v << 2) & 0x3333333333333333ULL;
+            v = (v | v << 1) & 0x5555555555555555ULL;
+        }
+        return v;
+    }
 };
+
+// The keys of n points (coordinate columns x[d]) on the grid of `box`, in parallel.
+template <int Dim>
+void morton_keys(const Box<Dim>& box, const std::array<const double*, Dim>& x, std::size_t n,
+                 std::vector<std::uint64_t>& key) {
+    const MortonGrid<Dim> grid(box, x, n);
+    key.resize(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        std::array<double, Dim> xi;
+        for (int d = 0; d < Dim; ++d)
+            xi[d] = x[d][i];
+        key[i] = grid.key(xi);
+    });
+}
 
 } // namespace engine

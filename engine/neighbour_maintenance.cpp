@@ -31,14 +31,7 @@ void morton_order(const Particles<Dim>& p, const Box<Dim>& box, std::vector<std:
     std::array<const double*, Dim> pos;
     for (int d = 0; d < Dim; ++d)
         pos[d] = p.col(Field::position, d);
-    const MortonGrid<Dim> grid(box, pos, n);
-    key.resize(n);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        std::array<double, Dim> xi;
-        for (int d = 0; d < Dim; ++d)
-            xi[d] = pos[d][i];
-        key[i] = grid.key(xi);
-    });
+    morton_keys<Dim>(box, pos, n, key);
     order.resize(n);
     std::iota(order.begin(), order.end(), 0u);
     const auto& ids = p.ids();
@@ -142,12 +135,19 @@ void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
         std::vector<char> mark(nb, 0);
         mark[b] = 1;
         for (std::size_t i = b * block_size_; i < std::min(n, (b + 1) * block_size_); ++i) {
-            // Sorted lists: one search per block met, not a test per pair.
+            // Sorted lists: one division per block met. Long lists (3D) jump
+            // to the next block with a search; short ones (1D, 2D) walk, whose
+            // branches predict better than a search's.
             const auto list = lists_.of(i);
             for (auto j = list.begin(); j != list.end();) {
                 const std::size_t c = *j / block_size_;
                 mark[c] = 1;
-                j = std::lower_bound(j, list.end(), (c + 1) * block_size_);
+                const std::size_t next_block = (c + 1) * block_size_;
+                if (list.size() > 64)
+                    j = std::lower_bound(j, list.end(), next_block);
+                else
+                    while (j != list.end() && *j < next_block)
+                        ++j;
             }
         }
         for (std::size_t c = 0; c < nb; ++c)

@@ -278,14 +278,7 @@ std::vector<LeafRange> leaf_ranges(const Box<Dim>& box, const std::array<const d
     // On a line the sorted store's runs are intervals already: no jumps to cut at.
     bool sorted = false;
     if constexpr (Dim > 1) {
-        const MortonGrid<Dim> grid(box, x, n);
-        key.resize(n);
-        tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-            std::array<double, Dim> xi;
-            for (int d = 0; d < Dim; ++d)
-                xi[d] = x[d][i];
-            key[i] = grid.key(xi);
-        });
+        morton_keys<Dim>(box, x, n, key);
         sorted = std::is_sorted(key.begin(), key.end());
     }
     if (sorted)
