@@ -29,10 +29,12 @@ struct MortonGrid {
     // Periodic axes span the box; open axes the points' own extent.
     MortonGrid(const Box<Dim>& box, const std::array<const double*, Dim>& x, std::size_t n) {
         for (int d = 0; d < Dim; ++d) {
+            lo[d] = box.lo[d];
+            span[d] = std::max(box.length(d), 1e-300);
+            if (box.periodic[d] || n == 0) continue;
             const auto [mn, mx] = std::minmax_element(x[d], x[d] + n);
-            const bool open = !box.periodic[d] && n > 0;
-            lo[d] = open ? *mn : box.lo[d];
-            span[d] = std::max(open ? *mx - *mn : box.length(d), 1e-300);
+            lo[d] = *mn;
+            span[d] = std::max(*mx - *mn, 1e-300);
         }
     }
 

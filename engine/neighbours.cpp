@@ -413,55 +413,39 @@ struct BoxColumns {
 // (centre q, half widths qh; zero for a point), else 0. Widened by 1e-12
 // relative so that rounding never drops a box: boxes only select candidates,
 // and every pair is then tested exactly.
-template <int Dim>
+//
+// With FlagWraps (a particle's test against leaves), plus 2 where some pair
+// with the box may need the periodic minimum image. Without that bit every
+// separation is already the minimum image, and the pair test may skip the
+// wrap: the same bits, since the wrap would leave each separation unchanged.
+template <int Dim, bool FlagWraps = false>
 void mark_within_reach(const BoxColumns<Dim>& boxes, const std::array<double, Dim>& q,
                        const std::array<double, Dim>& qh, double reach,
                        const physics::PeriodicWrap<Dim>& wrap, std::uint32_t* flag) {
     const std::size_t m = boxes.size();
     std::array<const double*, Dim> c, h;
+    std::array<double, Dim> safe; // |q - x_b| <= |q - c| + h below this: no wrap (inf if open)
     for (int d = 0; d < Dim; ++d) {
         c[d] = boxes.centre[d].data();
         h[d] = boxes.half[d].data();
+        safe[d] = wrap.half[d] * (1.0 - 1e-9); // room for rounding
     }
     const double* rmax = boxes.rmax.data();
     const double widen = 1.0 + 1e-12;
 #pragma omp simd
     for (std::size_t k = 0; k < m; ++k) {
         double g2 = 0;
+        std::uint32_t wraps = 0;
         for (int d = 0; d < Dim; ++d) {
+            const double dx = q[d] - c[d][k];
             // max, not a branch: branch-free without AVX too
-            const double gap =
-                std::max(std::fabs(wrap.apply(q[d] - c[d][k], d)) - h[d][k] - qh[d], 0.0);
+            const double gap = std::max(std::fabs(wrap.apply(dx, d)) - h[d][k] - qh[d], 0.0);
             g2 += gap * gap;
+            if constexpr (FlagWraps)
+                wraps |= static_cast<std::uint32_t>(std::fabs(dx) + h[d][k] >= safe[d]);
         }
         const double r = (reach > rmax[k] ? reach : rmax[k]) * widen;
-        flag[k] = static_cast<std::uint32_t>(g2 < r * r);
-    }
-}
-
-// For a particle at q with search radius `reach`: flag[c] = 1 where leaf c
-// comes within reach (as mark_within_reach), plus 2 where some pair with it
-// may need the periodic minimum image. Without that bit every separation is
-// already the minimum image, and the pair test may skip the wrap: the same
-// bits, since the wrap would leave each separation unchanged.
-template <int Dim>
-void mark_leaves_near_point(const BoxColumns<Dim>& boxes, const std::array<double, Dim>& q,
-                            double reach, const physics::PeriodicWrap<Dim>& wrap,
-                            std::uint32_t* flag) {
-    mark_within_reach<Dim>(boxes, q, {}, reach, wrap, flag);
-    const std::size_t m = boxes.size();
-    for (int d = 0; d < Dim; ++d) {
-        if (!(wrap.length[d] > 0)) continue;
-        const double* c = boxes.centre[d].data();
-        const double* h = boxes.half[d].data();
-        // |q - x_b| <= |q - c| + h for every b in the box, with room for rounding.
-        const double safe = wrap.half[d] * (1.0 - 1e-9);
-        const double qd = q[d];
-#pragma omp simd
-        for (std::size_t k = 0; k < m; ++k) {
-            const double far = std::fabs(qd - c[k]) + h[k];
-            flag[k] |= static_cast<std::uint32_t>(far >= safe) << 1;
-        }
+        flag[k] = static_cast<std::uint32_t>(g2 < r * r) | (wraps << 1);
     }
 }
 
@@ -544,7 +528,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                     for (int d = 0; d < Dim; ++d)
                         xi[d] = x[d][i];
                     const double ri = radius[i];
-                    mark_leaves_near_point<Dim>(near, xi, ri, wrap, flag.data());
+                    mark_within_reach<Dim, true>(near, xi, {}, ri, wrap, flag.data());
                     std::size_t nh = 0; // the leaves met, as a list: no unpredictable branches
                     for (std::size_t c = 0; c < nn; ++c) {
                         hit[nh] = near.leaf[c];

@@ -12,16 +12,12 @@ import math
 import os
 import shutil
 import subprocess
-import sys
 
-script, bindir, outdir = sys.argv[1:4]
-failures = []
+from script_checks import ScriptChecks
 
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
+checks = ScriptChecks("accuracy_cost_script")
+script, bindir, outdir, check = checks.script, checks.bindir, checks.outdir, checks.check
+run = checks.run_smoke
 
 
 def load_module(path):
@@ -30,11 +26,6 @@ def load_module(path):
     mod = importlib.util.module_from_spec(spec)
     loader.exec_module(mod)
     return mod
-
-
-def run(*extra):
-    return subprocess.run(["/usr/bin/python3", script, "--smoke", "--jobs", "2", "--bin", bindir,
-                           "--out", outdir, *extra], capture_output=True, text=True)
 
 
 # ---- end to end ----
@@ -141,5 +132,4 @@ n_eff, beyond = eff[("tp13", 32)]
 check(abs(n_eff - 64 * math.sqrt(2)) < 1e-9 and not beyond, f"N_eff of tp13 32 = {n_eff}")
 check(eff[("tp13", 64)] == (None, True), "tp13 64 beats every const run: reported as beyond")
 
-print("accuracy_cost_script:", "FAILED" if failures else "ok", len(failures), "failure(s)")
-sys.exit(1 if failures else 0)
+checks.finish()

@@ -11,22 +11,12 @@ import csv
 import os
 import shutil
 import subprocess
-import sys
 
-script, bindir, outdir = sys.argv[1:4]
-failures = []
+from script_checks import ScriptChecks
 
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run():
-    return subprocess.run(["/usr/bin/python3", script, "--smoke", "--jobs", "2", "--bin", bindir,
-                           "--out", outdir], capture_output=True, text=True)
-
+checks = ScriptChecks("stability_map_script")
+script, bindir, outdir, check = checks.script, checks.bindir, checks.outdir, checks.check
+run = checks.run_smoke
 
 shutil.rmtree(outdir, ignore_errors=True)
 first = run()
@@ -59,5 +49,4 @@ bad = subprocess.run(["/usr/bin/python3", script, "--bin", "/nonexistent", "--ou
 check(bad.returncode != 0 and "sph-shock-tube not found" in (bad.stderr + bad.stdout),
       "a missing binary is named")
 
-print("test_stability_map:", "FAILED " + "; ".join(failures) if failures else "ok")
-sys.exit(1 if failures else 0)
+checks.finish()
