@@ -125,7 +125,7 @@ void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
     t0 = std::chrono::steady_clock::now();
     // Filled by compact() in each step before any walk reads it (the graph
     // orders every later stage after it); empty until then, not a copy.
-    interaction_index_.resize(lists_.index.size());
+    resize_for_overwrite(interaction_index_, lists_.index.size());
     interaction_count_.assign(n, 0);
 
     // Halo of each block: the blocks holding its particles' neighbours.

@@ -79,7 +79,8 @@ private:
     std::size_t block_size_;
     NeighbourSearch<Dim> search_;
     NeighbourLists lists_;
-    std::vector<std::uint32_t> interaction_index_, interaction_count_;
+    UninitialisedVector<std::uint32_t> interaction_index_; // written by compact() in parallel
+    std::vector<std::uint32_t> interaction_count_;
     std::vector<std::uint64_t> sort_key_; // scratch kept between rebuilds
     std::vector<std::uint32_t> sort_order_;
     BlockHalos halos_;

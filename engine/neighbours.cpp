@@ -105,7 +105,7 @@ NeighbourLists symmetrise(std::vector<std::vector<std::uint32_t>>& directed) {
     });
     for (std::size_t i = 0; i < n; ++i)
         lists.offset[i + 1] += lists.offset[i];
-    lists.index.resize(lists.offset[n]);
+    resize_for_overwrite(lists.index, lists.offset[n]);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const auto [t0, t1] = transposed(i);
@@ -555,7 +555,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
     times.query = lap();
     for (std::size_t i = 0; i < n; ++i)
         lists.offset[i + 1] += lists.offset[i];
-    lists.index.resize(lists.offset[n]);
+    resize_for_overwrite(lists.index, lists.offset[n]);
     tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t a) {
         std::copy(found[a].begin(), found[a].end(),
                   lists.index.begin() + static_cast<long>(lists.offset[leaves[a].first]));

@@ -12,6 +12,8 @@
 // order makes results bitwise independent of thread count.
 #pragma once
 
+#include "engine/uninitialised_vector.hpp"
+
 #include <array>
 #include <cstdint>
 #include <span>
@@ -33,8 +35,8 @@ struct Box {
 };
 
 struct NeighbourLists {
-    std::vector<std::uint64_t> offset; // size n + 1
-    std::vector<std::uint32_t> index;
+    std::vector<std::uint64_t> offset;        // size n + 1
+    UninitialisedVector<std::uint32_t> index; // filled in parallel: never zero-filled first
     std::span<const std::uint32_t> of(std::size_t i) const {
         return {index.data() + offset[i], index.data() + offset[i + 1]};
     }
