@@ -5,7 +5,10 @@
 //   mhd:   Cullen-Dehnen viscosity, Tricco-Price resistivity, cleaning, a
 //          uniform field (beta about 1) and Mach 10 stirring, so that the
 //          lists are rebuilt every step (the turbulence regime).
-// Each thread count runs in its own tbb::task_arena in this one process.
+// Each thread count runs in its own tbb::task_arena in this one process,
+// after an untimed run of the same case, size and threads: the first
+// simulation in a process pays for fresh memory that later ones reuse
+// (--no-warm-up skips it; --schedules sets the schedules and their order).
 // --weak: each size is per thread, n x n x (n threads) particles in a
 // 1 x 1 x threads box (same spacing, same neighbours).
 // From the node timings of every graph run: the work (thread-seconds in
@@ -284,16 +287,31 @@ int main(int argc, char** argv) {
     app.add_flag("--weak", weak,
                  "weak scaling: n x n x (n threads) particles in a 1 x 1 x threads box");
     app.add_option("--csv", csv, "CSV output");
+    std::vector<std::string> schedules = {"graph", "barrier"};
+    app.add_option("--schedules", schedules,
+                   "schedules, run in this order for each case, size and thread count")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"graph", "barrier"}));
+    bool warm_up = true;
+    app.add_flag("!--no-warm-up", warm_up,
+                 "skip the untimed run that warms the process's memory before each case and size");
     CLI11_PARSE(app, argc, argv);
 
     std::vector<Result> results;
     for (const auto& c : cases)
         for (int n : sizes)
-            for (int t : thread_counts(threads_spec))
-                for (auto s : {engine::Schedule::graph, engine::Schedule::barrier}) {
+            for (int t : thread_counts(threads_spec)) {
+                // An untimed run first: the first simulation of a size in a
+                // process pays for fresh memory (page faults) that later ones
+                // reuse, which made whichever schedule ran first 3-4 % slower.
+                if (warm_up) measure({c, n, t, engine::Schedule::barrier, weak}, steps);
+                for (const auto& name : schedules) {
+                    const auto s =
+                        name == "graph" ? engine::Schedule::graph : engine::Schedule::barrier;
                     results.push_back(measure({c, n, t, s, weak}, steps));
                     print_run(results.back());
                 }
+            }
     const auto columns = stage_columns(results);
     print_stage_table(results, columns);
     print_span_table(results);
