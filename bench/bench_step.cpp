@@ -4,7 +4,8 @@
 //   hydro: constant alpha, no conduction, subsonic stirring (lists reused);
 //   mhd:   Cullen-Dehnen viscosity, Tricco-Price resistivity, cleaning, a
 //          uniform field (beta about 1) and Mach 10 stirring, so that the
-//          lists are rebuilt every step (the turbulence regime).
+//          lists are rebuilt often (the turbulence regime: about every
+//          third step at the default skin 0.3; bench_step prints the rate).
 // Each thread count runs in its own tbb::task_arena in this one process,
 // after an untimed run of the same case, size and threads: the first
 // simulation in a process pays for fresh memory that later ones reuse
