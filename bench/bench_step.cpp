@@ -95,9 +95,7 @@ struct Result {
     // phases outside the graph (drift, neighbour rebuild).
     double graph_wall, outside_graph;
     engine::WorkSpan per_step;
-    const char* schedule() const {
-        return run.schedule == engine::Schedule::graph ? "graph" : "barrier";
-    }
+    const char* schedule() const { return engine::schedule_name(run.schedule); }
     double bound_graph() const { return per_step.work / per_step.graph_span; }
     double bound_barrier() const { return per_step.work / per_step.barrier_span; }
 };
@@ -295,21 +293,19 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"graph", "barrier"}));
     bool warm_up = true;
     app.add_flag("!--no-warm-up", warm_up,
-                 "skip the untimed run that warms the process's memory before each case and size");
+                 "skip the untimed run that warms the process's memory before each case, size and "
+                 "thread count");
     CLI11_PARSE(app, argc, argv);
 
     std::vector<Result> results;
     for (const auto& c : cases)
         for (int n : sizes)
             for (int t : thread_counts(threads_spec)) {
-                // An untimed run first: the first simulation of a size in a
-                // process pays for fresh memory (page faults) that later ones
-                // reuse, which made whichever schedule ran first 3-4 % slower.
+                // Untimed (see the file's header): else whichever schedule ran first was slower.
                 if (warm_up) measure({c, n, t, engine::Schedule::barrier, weak}, steps);
                 for (const auto& name : schedules) {
-                    const auto s =
-                        name == "graph" ? engine::Schedule::graph : engine::Schedule::barrier;
-                    results.push_back(measure({c, n, t, s, weak}, steps));
+                    results.push_back(
+                        measure({c, n, t, engine::schedule_named(name), weak}, steps));
                     print_run(results.back());
                 }
             }

@@ -30,11 +30,19 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace engine {
 
 enum class Schedule { graph, barrier };
+// The schedule of a command-line name: "barrier", else the graph.
+inline Schedule schedule_named(std::string_view name) {
+    return name == "barrier" ? Schedule::barrier : Schedule::graph;
+}
+inline const char* schedule_name(Schedule s) {
+    return s == Schedule::barrier ? "barrier" : "graph";
+}
 
 struct Stage {
     std::string name;

@@ -186,7 +186,7 @@ std::optional<engine::ConductivitySwitch> conductivity_from(const CommonOptions&
 }
 
 engine::Schedule schedule_from(const CommonOptions& opt) {
-    return opt.schedule == "barrier" ? engine::Schedule::barrier : engine::Schedule::graph;
+    return engine::schedule_named(opt.schedule);
 }
 
 engine::NumericsConfig numerics_from(const CommonOptions& opt) {

@@ -3,7 +3,11 @@
 // random masses, a general (non-symmetric) velocity gradient and an
 // acceleration gradient, div v, d(div v)/dt and S:S must come out to round-off.
 // A kernel-weighted sum without the correction is off by tens of per cent
-// here; a wrong inverse, transpose or sign in the two passes is off by O(1).
+// here; a wrong inverse, sign or component is off by O(1). Linear exactness
+// holds for any pair weights, so a nonlinear flow is also checked against
+// the definition summed here from the kernel itself: that catches a missing
+// mass or a wrong kernel gradient. (The three outputs are invariant under
+// transposing grad v, so a transposed product would pass both.)
 #include "physics/gradients.hpp"
 #include "physics/kernels.hpp"
 
@@ -108,6 +112,51 @@ TEST(CorrectedVelocityGradients, ExactForALinearFlowOnARandomCloud2D) {
 TEST(CorrectedVelocityGradients, ExactForALinearFlowOnARandomCloud3D) {
     for (unsigned seed = 1; seed <= 5; ++seed)
         expect_exact_on_random_cloud<3>(3000, seed);
+}
+
+// A quadratic flow (no longer exact): the outputs equal D T^{-1}, with
+// D = sum_b m_b (v_b - v_a) grad W_ab(h_a)^T and T likewise for x, summed
+// here straight from CubicSpline::F, masses included.
+TEST(CorrectedVelocityGradients, EqualTheDefinitionForANonlinearFlow3D) {
+    using Mat = Eigen::Matrix3d;
+    auto f = random_linear_flow<3>(3000, 7);
+    for (std::size_t k = 0; k < f.m.size(); ++k) { // curvature: v_0 += 4 x_1^2, a_2 += 5 x_0 x_1
+        f.v[0][k] += 4.0 * f.x[1][k] * f.x[1][k];
+        f.a[2][k] += 5.0 * f.x[0][k] * f.x[1][k];
+    }
+    Mat T = Mat::Zero(), Dv = Mat::Zero(), Da = Mat::Zero();
+    for (const std::uint32_t j : f.nbr) {
+        Eigen::Vector3d dx, dv, da; // b - a, with a = particle 0
+        for (int d = 0; d < 3; ++d) {
+            dx[d] = f.x[d][j] - f.x[d][0];
+            dv[d] = f.v[d][j] - f.v[d][0];
+            da[d] = f.a[d][j] - f.a[d][0];
+        }
+        const double r = dx.norm();
+        if (r >= 2.0 * f.h[0]) continue;
+        const Eigen::Vector3d gradW =
+            -physics::CubicSpline::F<3>(r, f.h[0]) / r * dx; // grad_a W_ab
+        T += f.m[j] * dx * gradW.transpose();
+        Dv += f.m[j] * dv * gradW.transpose();
+        Da += f.m[j] * da * gradW.transpose();
+    }
+    const Mat gv = Dv * T.inverse(), ga = Da * T.inverse();
+    const double div = gv.trace(), rate = ga.trace() - (gv * gv).trace();
+    const Mat S = 0.5 * (gv + gv.transpose()) - (div / 3.0) * Mat::Identity();
+
+    std::array<const double*, 3> x{f.x[0].data(), f.x[1].data(), f.x[2].data()};
+    physics::KernelPairs<3> pairs;
+    physics::gather_kernel_pairs<3, physics::CubicSpline>(0, f.nbr, x, f.h.data(),
+                                                          physics::PeriodicWrap<3>{}, pairs);
+    const auto g = physics::corrected_velocity_gradients<3>(
+        pairs, {f.v[0].data(), f.v[1].data(), f.v[2].data()},
+        {f.a[0].data(), f.a[1].data(), f.a[2].data()}, f.m.data());
+    // The curvature moves the estimates away from the linear part's values...
+    EXPECT_GT(std::fabs(rate - (f.B.trace() - (f.A * f.A).trace())), 1e-3);
+    // ... and the engine's sums follow the definition to round-off.
+    EXPECT_NEAR(g.div_v, div, 1e-11 * (1.0 + std::fabs(div)));
+    EXPECT_NEAR(g.ddivv_dt, rate, 1e-10 * (1.0 + std::fabs(rate)));
+    EXPECT_NEAR(g.shear2, S.squaredNorm(), 1e-10 * (1.0 + S.squaredNorm()));
 }
 
 // Fewer than Dim independent separations: T is singular and the walk gives no signal.
