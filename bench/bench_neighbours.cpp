@@ -91,6 +91,9 @@ int main(int argc, char** argv) {
     app.add_option("--snapshot", snapshot,
                    "time a 3D periodic snapshot's particles (box [0, BoxSize)) instead of lattices")
         ->check(CLI::ExistingFile);
+    bool no_kdtree = false;
+    app.add_flag("--no-kdtree", no_kdtree,
+                 "skip the KD-tree reference and its check that the lists agree (for profiling)");
     CLI11_PARSE(app, argc, argv);
 
     std::printf("%-5s %-3s %-8s %8s %8s %8s %8s %8s %8s %8s %8s  %s\n", "n", "thr", "what", "total",
@@ -125,31 +128,35 @@ int main(int argc, char** argv) {
             const auto& q = runs[m];
             const double per = 1e6 / static_cast<double>(p.size());
             // The KD-tree reference on the same sorted positions and radii.
-            std::array<const double*, 3> xb;
-            for (int d = 0; d < 3; ++d)
-                xb[d] = nm.build_positions()[d].data();
-            std::vector<double> kd_walls;
-            engine::SearchProfile kd_phases;
-            engine::NeighbourLists kd;
-            for (int r = 0; r < repeats; ++r) {
-                const auto t0 = std::chrono::steady_clock::now();
-                engine::SearchProfile ph;
-                kd = engine::kdtree_neighbours<3>(box, xb, nm.search_radii().data(), p.size(), &ph);
-                kd_walls.push_back(
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-                if (kd_walls.size() == 1 ||
-                    kd_walls.back() <= *std::min_element(kd_walls.begin(), kd_walls.end()))
-                    kd_phases = ph;
+            if (!no_kdtree) {
+                std::array<const double*, 3> xb;
+                for (int d = 0; d < 3; ++d)
+                    xb[d] = nm.build_positions()[d].data();
+                std::vector<double> kd_walls;
+                engine::SearchProfile kd_phases;
+                engine::NeighbourLists kd;
+                for (int r = 0; r < repeats; ++r) {
+                    const auto t0 = std::chrono::steady_clock::now();
+                    engine::SearchProfile ph;
+                    kd = engine::kdtree_neighbours<3>(box, xb, nm.search_radii().data(), p.size(),
+                                                      &ph);
+                    kd_walls.push_back(
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+                            .count());
+                    if (kd_walls.size() == 1 ||
+                        kd_walls.back() <= *std::min_element(kd_walls.begin(), kd_walls.end()))
+                        kd_phases = ph;
+                }
+                if (kd.index != nm.lists().index || kd.offset != nm.lists().offset) {
+                    std::fprintf(stderr,
+                                 "error: the chunk-tree and KD-tree lists differ at n = %d\n", n);
+                    return 1;
+                }
+                std::sort(kd_walls.begin(), kd_walls.end());
+                std::printf("%-5d %-3d %-8s %8.3f %8s %8s %8.3f %8.3f %8.3f\n", n, threads,
+                            "kdtree", kd_walls[kd_walls.size() / 2] * per, "-", "-",
+                            kd_phases.tree * per, kd_phases.query * per, kd_phases.merge * per);
             }
-            if (kd.index != nm.lists().index || kd.offset != nm.lists().offset) {
-                std::fprintf(stderr, "error: the chunk-tree and KD-tree lists differ at n = %d\n",
-                             n);
-                return 1;
-            }
-            std::sort(kd_walls.begin(), kd_walls.end());
-            std::printf("%-5d %-3d %-8s %8.3f %8s %8s %8.3f %8.3f %8.3f\n", n, threads, "kdtree",
-                        kd_walls[kd_walls.size() / 2] * per, "-", "-", kd_phases.tree * per,
-                        kd_phases.query * per, kd_phases.merge * per);
             std::printf(
                 "%-5d %-3d %-8s %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f  %.1f, %.1f\n", n,
                 threads, "rebuild", walls[m] * per, q.sort * per, q.permute * per,

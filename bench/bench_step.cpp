@@ -8,8 +8,11 @@
 //          third step at the default skin 0.3; bench_step prints the rate).
 // Each thread count runs in its own tbb::task_arena in this one process,
 // after an untimed run of the same case, size and threads: the first
-// simulation in a process pays for fresh memory that later ones reuse
-// (--no-warm-up skips it; --schedules sets the schedules and their order).
+// simulations in a process pay for fresh memory (page faults) that later ones
+// reuse (--no-warm-up skips it). One warm-up is not enough (the second
+// simulation still faulted 8,000 pages at 32^3, the third 600), so each
+// schedule runs --rounds times, the order reversed every other round, and
+// the fastest run of each is reported (--schedules sets them and their order).
 // --weak: each size is per thread, n x n x (n threads) particles in a
 // 1 x 1 x threads box (same spacing, same neighbours).
 // From the node timings of every graph run: the work (thread-seconds in
@@ -31,6 +34,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -291,6 +295,11 @@ int main(int argc, char** argv) {
                    "schedules, run in this order for each case, size and thread count")
         ->delimiter(',')
         ->check(CLI::IsMember({"graph", "barrier"}));
+    int rounds = 2;
+    app.add_option("--rounds", rounds,
+                   "timed runs of each schedule, the order reversed every other round; the "
+                   "fastest of each is reported")
+        ->check(CLI::PositiveNumber);
     bool warm_up = true;
     app.add_flag("!--no-warm-up", warm_up,
                  "skip the untimed run that warms the process's memory before each case, size and "
@@ -303,11 +312,17 @@ int main(int argc, char** argv) {
             for (int t : thread_counts(threads_spec)) {
                 // Untimed (see the file's header): else whichever schedule ran first was slower.
                 if (warm_up) measure({c, n, t, engine::Schedule::barrier, weak}, steps);
-                for (const auto& name : schedules) {
-                    results.push_back(
-                        measure({c, n, t, engine::schedule_named(name), weak}, steps));
-                    print_run(results.back());
-                }
+                std::vector<std::optional<Result>> fastest(schedules.size());
+                for (int round = 0; round < rounds; ++round)
+                    for (std::size_t k = 0; k < schedules.size(); ++k) {
+                        const std::size_t s = round % 2 ? schedules.size() - 1 - k : k;
+                        Result r =
+                            measure({c, n, t, engine::schedule_named(schedules[s]), weak}, steps);
+                        print_run(r);
+                        if (!fastest[s] || r.us_step < fastest[s]->us_step) fastest[s] = r;
+                    }
+                for (auto& r : fastest)
+                    results.push_back(*r);
             }
     const auto columns = stage_columns(results);
     print_stage_table(results, columns);

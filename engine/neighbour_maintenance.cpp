@@ -2,6 +2,7 @@
 
 #include "engine/morton.hpp"
 
+#include "physics/keep_where.hpp"
 #include "physics/periodic.hpp"
 
 #include <tbb/parallel_for.h>
@@ -165,9 +166,8 @@ void NeighbourMaintenance<Dim>::compact(std::size_t first, std::size_t last,
     const double widen = 1.0 + 1e-10;
     const double R2 = kernel_radius_ * kernel_radius_ * widen;
     // Two passes per particle: the distance test over the candidates (gathers,
-    // vectorised), then the compaction itself (a data-dependent store index,
-    // which does not vectorise) over the flags alone.
-    thread_local std::vector<std::uint32_t> inside;
+    // vectorised), then the compaction of the flagged (physics::keep_where).
+    thread_local std::vector<std::uint32_t> inside, kept_scratch;
     const std::array<const double*, Dim> xs = x;
     for (std::size_t i = first; i < last; ++i) {
         const std::uint32_t* cand = lists_.index.data() + lists_.offset[i];
@@ -190,13 +190,20 @@ void NeighbourMaintenance<Dim>::compact(std::size_t first, std::size_t last,
             const double hmax = hi > hj ? hi : hj;
             flag[k] = r2 < R2 * hmax * hmax ? 1u : 0u;
         }
-        std::uint32_t* out = interaction_index_.data() + lists_.offset[i];
-        std::uint32_t kept = 0;
-        for (std::size_t k = 0; k < nc; ++k) {
-            out[kept] = cand[k]; // branch-free: written always, kept when inside
-            kept += flag[k];
+        // keep_where may write kKeepSlack entries past the row: into the
+        // later rows of this range, rewritten after it; near the range's end
+        // (another thread's rows) through a scratch row instead.
+        std::uint32_t* row = interaction_index_.data() + lists_.offset[i];
+        std::size_t kept;
+        if (lists_.offset[i] + nc + physics::kKeepSlack <= lists_.offset[last]) {
+            kept = physics::keep_where(flag, nc, cand, row);
+        } else {
+            if (kept_scratch.size() < nc + physics::kKeepSlack)
+                kept_scratch.resize(nc + physics::kKeepSlack);
+            kept = physics::keep_where(flag, nc, cand, kept_scratch.data());
+            std::copy_n(kept_scratch.data(), kept, row);
         }
-        interaction_count_[i] = kept;
+        interaction_count_[i] = static_cast<std::uint32_t>(kept);
     }
 }
 

@@ -3,6 +3,7 @@
 #include "engine/leaf_pairs.hpp"
 #include "engine/morton.hpp"
 
+#include "physics/keep_where.hpp"
 #include "physics/periodic.hpp"
 
 #include <nanoflann.hpp>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -333,55 +335,14 @@ ChunkLevels<Dim> build_chunk_tree(const std::array<const double*, Dim>& x, const
     return levels;
 }
 
-// Squared distance between two boxes (centre, half widths), minimum image on
-// periodic axes; a point is a box of zero width.
-template <int Dim>
-double box_gap2(const std::array<double, Dim>& ca, const std::array<double, Dim>& ha,
-                const std::array<double, Dim>& cb, const std::array<double, Dim>& hb,
-                const physics::PeriodicWrap<Dim>& wrap) {
-    double g2 = 0;
-    for (int d = 0; d < Dim; ++d) {
-        const double gap = std::fabs(wrap.apply(ca[d] - cb[d], d)) - ha[d] - hb[d];
-        if (gap > 0) g2 += gap * gap;
-    }
-    return g2;
-}
-
-// Leaves that may hold a neighbour of a particle of node `near` (a leaf or a
-// group of them), in index order.
-template <int Dim>
-void candidate_leaves(const ChunkLevels<Dim>& levels, const ChunkNode<Dim>& near,
-                      const physics::PeriodicWrap<Dim>& wrap, std::vector<std::uint32_t>& out) {
-    out.clear();
-    struct Item {
-        std::uint32_t level, node;
-    };
-    thread_local std::vector<Item> stack;
-    stack.clear();
-    const auto top = static_cast<std::uint32_t>(levels.size() - 1);
-    stack.push_back({top, 0});
-    while (!stack.empty()) {
-        const Item it = stack.back();
-        stack.pop_back();
-        const ChunkNode<Dim>& node = levels[it.level][it.node];
-        const double reach = std::max(near.rmax, node.rmax);
-        if (box_gap2<Dim>(near.centre, near.half, node.centre, node.half, wrap) >= reach * reach)
-            continue;
-        if (it.level == 0) {
-            out.push_back(it.node);
-            continue;
-        }
-        for (std::uint32_t c = node.last; c-- > node.first;) // pushed backwards: popped in order
-            stack.push_back({it.level - 1, c});
-    }
-}
-
 // Leaf boxes as columns, so that one query tests them all in a vector loop.
+// Their vectors leave new entries unwritten on resize: the filters shrink and
+// regrow them for every leaf, and each entry is written before it is read.
 template <int Dim>
 struct BoxColumns {
-    std::array<std::vector<double>, Dim> centre, half;
-    std::vector<double> rmax;
-    std::vector<std::uint32_t> leaf;
+    std::array<UninitialisedVector<double>, Dim> centre, half;
+    UninitialisedVector<double> rmax;
+    UninitialisedVector<std::uint32_t> leaf;
     std::size_t size() const { return leaf.size(); }
     void resize(std::size_t m) {
         for (int d = 0; d < Dim; ++d) {
@@ -418,19 +379,22 @@ struct BoxColumns {
 // with the box may need the periodic minimum image. Without that bit every
 // separation is already the minimum image, and the pair test may skip the
 // wrap: the same bits, since the wrap would leave each separation unchanged.
+//
+// Boxes [first, first + m) of `boxes`, flags to flag[0, m); all of them by default.
 template <int Dim, bool FlagWraps = false>
 void mark_within_reach(const BoxColumns<Dim>& boxes, const std::array<double, Dim>& q,
                        const std::array<double, Dim>& qh, double reach,
-                       const physics::PeriodicWrap<Dim>& wrap, std::uint32_t* flag) {
-    const std::size_t m = boxes.size();
+                       const physics::PeriodicWrap<Dim>& wrap, std::uint32_t* flag,
+                       std::size_t first = 0, std::size_t m = SIZE_MAX) {
+    if (m == SIZE_MAX) m = boxes.size() - first;
     std::array<const double*, Dim> c, h;
     std::array<double, Dim> safe; // |q - x_b| <= |q - c| + h below this: no wrap (inf if open)
     for (int d = 0; d < Dim; ++d) {
-        c[d] = boxes.centre[d].data();
-        h[d] = boxes.half[d].data();
+        c[d] = boxes.centre[d].data() + first;
+        h[d] = boxes.half[d].data() + first;
         safe[d] = wrap.half[d] * (1.0 - 1e-9); // room for rounding
     }
-    const double* rmax = boxes.rmax.data();
+    const double* rmax = boxes.rmax.data() + first;
     const double widen = 1.0 + 1e-12;
 #pragma omp simd
     for (std::size_t k = 0; k < m; ++k) {
@@ -449,16 +413,89 @@ void mark_within_reach(const BoxColumns<Dim>& boxes, const std::array<double, Di
     }
 }
 
-// The boxes of `from` flagged, in order, into `to` (branch-free).
+// Set in a leaf met (see leaves_met) when its pairs may need the minimum image.
+constexpr std::uint32_t kWrapBit = 1u << 31;
+
+// The leaves flagged by mark_within_reach<Dim, true>, in order, each with
+// kWrapBit where flagged so. `tagged` and `met` are scratch of n entries;
+// `out` must have room for n + physics::kKeepSlack. Returns how many.
+inline std::size_t leaves_met(const std::uint32_t* leaf, const std::uint32_t* flag, std::size_t n,
+                              std::uint32_t* tagged, std::uint32_t* met, std::uint32_t* out) {
+#pragma omp simd
+    for (std::size_t c = 0; c < n; ++c) {
+        tagged[c] = leaf[c] | (flag[c] >> 1 << 31);
+        met[c] = flag[c] & 1u;
+    }
+    return physics::keep_where(met, n, tagged, out);
+}
+
+// Every level of the tree as box columns (leaf: the node's index).
 template <int Dim>
-void keep_flagged(const BoxColumns<Dim>& from, const std::uint32_t* flag, BoxColumns<Dim>& to) {
-    to.resize(from.size());
+std::vector<BoxColumns<Dim>> level_columns(const ChunkLevels<Dim>& levels) {
+    std::vector<BoxColumns<Dim>> cols(levels.size());
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+        cols[l].resize(levels[l].size());
+        for (std::size_t k = 0; k < levels[l].size(); ++k)
+            cols[l].set(k, static_cast<std::uint32_t>(k), levels[l][k]);
+    }
+    return cols;
+}
+
+// Scratch of one thread's walks, kept between them.
+struct WalkScratch {
+    UninitialisedVector<std::uint32_t> frontier, next, flag;
+};
+
+// Leaves that may hold a neighbour of a particle of node `near` (a leaf or a
+// group of them), in index order, into walk.frontier: breadth first, each
+// node's children tested together by one vector loop (a node's children are
+// consecutive, so each level's survivors stay in index order). The boxes are
+// widened as in mark_within_reach: a superset of the exact test's leaves.
+template <int Dim>
+const UninitialisedVector<std::uint32_t>&
+candidate_leaves(const ChunkLevels<Dim>& levels, const std::vector<BoxColumns<Dim>>& cols,
+                 const ChunkNode<Dim>& near, const physics::PeriodicWrap<Dim>& wrap,
+                 WalkScratch& walk) {
+    resize_for_overwrite(walk.frontier, 1);
+    walk.frontier[0] = 0; // the root holds every particle, so it is within reach
+    for (std::size_t l = levels.size() - 1; l > 0; --l) {
+        const auto& parents = levels[l];
+        std::size_t children = 0;
+        for (const std::uint32_t p : walk.frontier)
+            children += parents[p].last - parents[p].first;
+        resize_for_overwrite(walk.next, children);
+        std::size_t kept = 0;
+        for (const std::uint32_t p : walk.frontier) {
+            const std::uint32_t first = parents[p].first;
+            const std::size_t m = parents[p].last - first;
+            resize_for_overwrite(walk.flag, m);
+            mark_within_reach<Dim>(cols[l - 1], near.centre, near.half, near.rmax, wrap,
+                                   walk.flag.data(), first, m);
+            for (std::size_t k = 0; k < m; ++k) { // branch-free: written always, kept when met
+                walk.next[kept] = first + static_cast<std::uint32_t>(k);
+                kept += walk.flag[k];
+            }
+        }
+        walk.next.resize(kept);
+        std::swap(walk.frontier, walk.next);
+    }
+    return walk.frontier;
+}
+
+// The boxes of `from` flagged, in order, into `to`: the kept entries'
+// positions first (branch-free), then only those copied (a quarter or so).
+template <int Dim>
+void keep_flagged(const BoxColumns<Dim>& from, const std::uint32_t* flag, BoxColumns<Dim>& to,
+                  UninitialisedVector<std::uint32_t>& kept_at) {
+    resize_for_overwrite(kept_at, from.size());
     std::size_t kept = 0;
     for (std::size_t k = 0; k < from.size(); ++k) {
-        to.set(kept, from, k);
+        kept_at[kept] = static_cast<std::uint32_t>(k);
         kept += flag[k];
     }
     to.resize(kept);
+    for (std::size_t c = 0; c < kept; ++c)
+        to.set(c, from, kept_at[c]);
 }
 
 } // namespace
@@ -490,9 +527,13 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
         build_chunk_tree<Dim>(x, radius, leaf_ranges<Dim>(box_, x, n, key_scratch_));
     times.tree = lap();
     times.leaves = levels[0].size();
+    if (levels[0].size() >= kWrapBit) // leaves_met keeps a flag in the top bit of a leaf's index
+        throw std::length_error("the neighbour search holds at most 2^31 leaves, not " +
+                                std::to_string(levels[0].size()));
 
     // Per leaf: its particles' lists, back to back; counts go to offset[i + 1].
     const auto& leaves = levels[0];
+    const std::vector<BoxColumns<Dim>> cols = level_columns(levels);
     auto& found = scratch_; // kept between builds: no fresh pages to fault in
     found.resize(leaves.size());
     // One tree walk per group of kFan leaves (the level above them), then
@@ -501,11 +542,12 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
     const auto& groups = levels.size() > 1 ? levels[1] : levels[0];
     const bool groups_are_leaves = levels.size() == 1;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups.size(), 1), [&](const auto& r) {
-        std::vector<std::uint32_t> walked, flag, hit, hit_wraps, particle_slots;
+        WalkScratch walk;
+        UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at;
         BoxColumns<Dim> group_near, near;
         const physics::PeriodicWrap<Dim> open; // no period: the identity
         for (std::size_t g = r.begin(); g != r.end(); ++g) {
-            candidate_leaves<Dim>(levels, groups[g], wrap, walked);
+            const auto& walked = candidate_leaves<Dim>(levels, cols, groups[g], wrap, walk);
             group_near.resize(walked.size());
             for (std::size_t c = 0; c < walked.size(); ++c)
                 group_near.set(c, walked[c], leaves[walked[c]]);
@@ -516,12 +558,13 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                 flag.resize(group_near.size());
                 mark_within_reach<Dim>(group_near, own.centre, own.half, own.rmax, wrap,
                                        flag.data());
-                keep_flagged<Dim>(group_near, flag.data(), near);
+                keep_flagged<Dim>(group_near, flag.data(), near, kept_at);
                 const std::size_t nn = near.size();
                 flag.resize(nn);
-                hit.resize(nn);
-                hit_wraps.resize(nn);
-                std::vector<std::uint32_t>& out = found[a];
+                tagged.resize(nn);
+                met.resize(nn);
+                hit.resize(nn + physics::kKeepSlack);
+                auto& out = found[a];
                 out.clear();
                 for (std::uint32_t i = own.first; i < own.last; ++i) {
                     std::array<double, Dim> xi;
@@ -529,24 +572,21 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                         xi[d] = x[d][i];
                     const double ri = radius[i];
                     mark_within_reach<Dim, true>(near, xi, {}, ri, wrap, flag.data());
-                    std::size_t nh = 0; // the leaves met, as a list: no unpredictable branches
-                    for (std::size_t c = 0; c < nn; ++c) {
-                        hit[nh] = near.leaf[c];
-                        hit_wraps[nh] = flag[c] >> 1;
-                        nh += flag[c] & 1u;
-                    }
-                    // Room for every candidate here (the kernel writes whole
-                    // leaves), then only the neighbours to the leaf's lists.
-                    if (particle_slots.size() < nh * kLeaf) particle_slots.resize(nh * kLeaf);
-                    std::uint32_t* slots = particle_slots.data();
+                    const std::size_t nh = leaves_met(near.leaf.data(), flag.data(), nn,
+                                                      tagged.data(), met.data(), hit.data());
+                    // Room for every candidate (the kernel writes whole
+                    // leaves), then the leaf's lists cut to the neighbours.
+                    const std::size_t start = out.size();
+                    out.resize(start + nh * kLeaf);
+                    std::uint32_t* slots = out.data() + start;
                     std::size_t used = 0;
                     for (std::size_t c = 0; c < nh; ++c) {
-                        const ChunkNode<Dim>& leaf = leaves[hit[c]];
+                        const ChunkNode<Dim>& leaf = leaves[hit[c] & ~kWrapBit];
                         used += leaf_neighbours<Dim>(
                             xi, ri, i, leaf_span<Dim>(x, radius, leaf.first, leaf.last),
-                            hit_wraps[c] ? wrap : open, slots + used);
+                            hit[c] & kWrapBit ? wrap : open, slots + used);
                     }
-                    out.insert(out.end(), slots, slots + used);
+                    out.resize(start + used);
                     lists.offset[i + 1] = used;
                 }
             }

@@ -68,8 +68,8 @@ public:
 
 private:
     Box<Dim> box_;
-    mutable std::vector<std::vector<std::uint32_t>> scratch_; // per leaf: its lists
-    mutable std::vector<std::uint64_t> key_scratch_;          // Morton keys of the positions
+    mutable std::vector<UninitialisedVector<std::uint32_t>> scratch_; // per leaf: its lists
+    mutable std::vector<std::uint64_t> key_scratch_; // Morton keys of the positions
 };
 
 // The same lists from nanoflann's KD-tree with periodic images (the engine's
