@@ -429,21 +429,36 @@ inline std::size_t leaves_met(const std::uint32_t* leaf, const std::uint32_t* fl
     return physics::keep_where(met, n, tagged, out);
 }
 
-// Every level of the tree as box columns (leaf: the node's index).
+// Every level of the tree as box columns (leaf: the node's index), into
+// `cols` (kept between builds: small problems rebuild often, and allocations
+// were a visible part of a 1D rebuild).
 template <int Dim>
-std::vector<BoxColumns<Dim>> level_columns(const ChunkLevels<Dim>& levels) {
-    std::vector<BoxColumns<Dim>> cols(levels.size());
+void level_columns(const ChunkLevels<Dim>& levels, std::vector<BoxColumns<Dim>>& cols) {
+    cols.resize(levels.size());
     for (std::size_t l = 0; l < levels.size(); ++l) {
         cols[l].resize(levels[l].size());
         for (std::size_t k = 0; k < levels[l].size(); ++k)
             cols[l].set(k, static_cast<std::uint32_t>(k), levels[l][k]);
     }
-    return cols;
 }
 
-// Scratch of one thread's walks, kept between them.
+// Scratch of one thread's walks.
 struct WalkScratch {
     UninitialisedVector<std::uint32_t> frontier, next, flag;
+};
+
+// One thread's scratch for the query, kept between builds in thread-local
+// storage (TBB's workers live as long as the process).
+template <int Dim>
+struct QueryScratch {
+    WalkScratch walk;
+    UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at, slots;
+    BoxColumns<Dim> group_near, near;
+    std::vector<BoxColumns<Dim>> tree; // the tree's levels: the building thread's only
+    static QueryScratch& of_this_thread() {
+        thread_local QueryScratch scratch;
+        return scratch;
+    }
 };
 
 // Leaves that may hold a neighbour of a particle of node `near` (a leaf or a
@@ -533,7 +548,8 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
 
     // Per leaf: its particles' lists, back to back; counts go to offset[i + 1].
     const auto& leaves = levels[0];
-    const std::vector<BoxColumns<Dim>> cols = level_columns(levels);
+    auto& cols = QueryScratch<Dim>::of_this_thread().tree;
+    level_columns(levels, cols);
     auto& found = scratch_; // kept between builds: no fresh pages to fault in
     found.resize(leaves.size());
     // One tree walk per group of kFan leaves (the level above them), then
@@ -542,9 +558,11 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
     const auto& groups = levels.size() > 1 ? levels[1] : levels[0];
     const bool groups_are_leaves = levels.size() == 1;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups.size(), 1), [&](const auto& r) {
-        WalkScratch walk;
-        UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at;
-        BoxColumns<Dim> group_near, near;
+        auto& scratch = QueryScratch<Dim>::of_this_thread();
+        auto& walk = scratch.walk;
+        auto &flag = scratch.flag, &tagged = scratch.tagged, &met = scratch.met;
+        auto &hit = scratch.hit, &kept_at = scratch.kept_at, &slots = scratch.slots;
+        auto &group_near = scratch.group_near, &near = scratch.near;
         const physics::PeriodicWrap<Dim> open; // no period: the identity
         for (std::size_t g = r.begin(); g != r.end(); ++g) {
             const auto& walked = candidate_leaves<Dim>(levels, cols, groups[g], wrap, walk);
@@ -574,19 +592,18 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                     mark_within_reach<Dim, true>(near, xi, {}, ri, wrap, flag.data());
                     const std::size_t nh = leaves_met(near.leaf.data(), flag.data(), nn,
                                                       tagged.data(), met.data(), hit.data());
-                    // Room for every candidate (the kernel writes whole
-                    // leaves), then the leaf's lists cut to the neighbours.
-                    const std::size_t start = out.size();
-                    out.resize(start + nh * kLeaf);
-                    std::uint32_t* slots = out.data() + start;
+                    // Room for every candidate here (the kernel writes whole
+                    // leaves), then only the neighbours to the leaf's lists:
+                    // the lists grow only as the neighbours do.
+                    if (slots.size() < nh * kLeaf) resize_for_overwrite(slots, nh * kLeaf);
                     std::size_t used = 0;
                     for (std::size_t c = 0; c < nh; ++c) {
                         const ChunkNode<Dim>& leaf = leaves[hit[c] & ~kWrapBit];
                         used += leaf_neighbours<Dim>(
                             xi, ri, i, leaf_span<Dim>(x, radius, leaf.first, leaf.last),
-                            hit[c] & kWrapBit ? wrap : open, slots + used);
+                            hit[c] & kWrapBit ? wrap : open, slots.data() + used);
                     }
-                    out.resize(start + used);
+                    out.insert(out.end(), slots.data(), slots.data() + used);
                     lists.offset[i + 1] = used;
                 }
             }

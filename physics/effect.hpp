@@ -152,14 +152,12 @@ struct KernelPairs {
     std::size_t count = 0;
     std::vector<std::uint32_t> j;
     std::array<std::vector<double>, Dim> dx;
-    std::vector<double> dw;            // F(r, h_i) / r, F = dW/dr <= 0
-    std::vector<std::uint32_t> inside; // scratch of the gathering: 1 where within R h_i
+    std::vector<double> dw; // F(r, h_i) / r, F = dW/dr <= 0
     void resize(std::size_t n) {
         j.resize(n);
         for (auto& c : dx)
             c.resize(n);
         dw.resize(n);
-        inside.resize(n);
     }
 };
 

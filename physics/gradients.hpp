@@ -9,7 +9,6 @@
 #pragma once
 
 #include "physics/effect.hpp"
-#include "physics/keep_where.hpp"
 #include "physics/math.hpp"
 
 #include <Eigen/Dense>
@@ -29,7 +28,7 @@ void gather_kernel_pairs(std::size_t i, std::span<const std::uint32_t> nbr,
     const double fnorm = K::template norm<Dim>() * ipow<Dim + 1>(hinv);
     const double rmax2 = K::radius * K::radius * hi * hi;
     const std::size_t nn = nbr.size();
-    if (out.j.size() < nn + kKeepSlack) out.resize(nn + kKeepSlack);
+    if (out.j.size() < nn) out.resize(nn);
     out.i = i;
     // Separations of every listed neighbour (vectorised), then the ones inside
     // R h_i in list order, then their kernel gradients (vectorised).
@@ -42,20 +41,22 @@ void gather_kernel_pairs(std::size_t i, std::span<const std::uint32_t> nbr,
             dx[k] = wrap.apply(xi - xd[nbr[k]], d);
     }
     double* r2 = out.dw.data();
-    std::uint32_t* inside = out.inside.data();
 #pragma omp simd
     for (std::size_t k = 0; k < nn; ++k) {
         double s = 0;
         for (int d = 0; d < Dim; ++d)
             s += out.dx[d][k] * out.dx[d][k];
         r2[k] = s;
-        inside[k] = s < rmax2 && s > 0 ? 1u : 0u;
     }
-    // In place: keep_where reads every entry before a store can reach it.
-    const std::size_t n = keep_where(inside, nn, nbr.data(), out.j.data());
-    for (int d = 0; d < Dim; ++d)
-        keep_where(inside, nn, out.dx[d].data(), out.dx[d].data());
-    keep_where(inside, nn, r2, r2);
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < nn; ++k)
+        if (r2[k] < rmax2 && r2[k] > 0) {
+            out.j[n] = nbr[k];
+            for (int d = 0; d < Dim; ++d)
+                out.dx[d][n] = out.dx[d][k];
+            r2[n] = r2[k];
+            ++n;
+        }
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
         const double r = std::sqrt(r2[k]);

@@ -75,6 +75,8 @@ inline std::size_t keep_where_avx512(const std::uint32_t* flag, std::size_t n, c
 template <class T>
 std::size_t keep_where(const std::uint32_t* flag, std::size_t n, const T* from, T* to) {
 #if defined(PHYSICS_KEEP_WHERE_AVX512)
+    // Short rows (1D lists hold a handful) cost the vector loop more than the scalar one.
+    if (n < 16) return keep_where_portable(flag, n, from, to);
     return keep_where_avx512(flag, n, from, to);
 #else
     return keep_where_portable(flag, n, from, to);
