@@ -95,6 +95,7 @@ struct Result {
     double us_step;                                     // per particle per step, wall
     std::vector<std::pair<std::string, double>> stages; // per particle per step, busy / threads
     double rebuilds_per_step, density_evals;
+    std::size_t nodes, edges, wired_edges; // the step graph at the end of the run
     // Seconds per step: the graph runs' wall, their work and spans, and the
     // phases outside the graph (drift, neighbour rebuild).
     double graph_wall, outside_graph;
@@ -151,6 +152,10 @@ Result measure(const Run& run, int steps) {
         sim.set_schedule(run.schedule);
         sim.initialise();
         time_steps(sim, steps, r);
+        const auto& g = sim.graph();
+        r.nodes = g.stage_count() * g.block_count();
+        r.edges = g.edge_count();
+        r.wired_edges = g.wired_edge_count();
     });
     return r;
 }
@@ -175,10 +180,11 @@ std::vector<int> thread_counts(const std::vector<std::string>& spec) {
 
 void print_run(const Result& r) {
     std::printf("%-5s n=%3d^3%s threads=%d %-8s %7.3f us/particle/step  (%.2f rebuilds/step, %.2f "
-                "density evaluations/particle; work/span %.1f graph, %.1f barrier)\n",
+                "density evaluations/particle; work/span %.1f graph, %.1f barrier; %zu nodes, "
+                "%zu of %zu edges wired)\n",
                 r.run.case_name.c_str(), r.run.n, r.run.weak ? "/thread" : "", r.threads_seen,
                 r.schedule(), r.us_step, r.rebuilds_per_step, r.density_evals, r.bound_graph(),
-                r.bound_barrier());
+                r.bound_barrier(), r.nodes, r.wired_edges, r.edges);
     std::fflush(stdout);
 }
 

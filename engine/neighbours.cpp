@@ -429,17 +429,16 @@ inline std::size_t leaves_met(const std::uint32_t* leaf, const std::uint32_t* fl
     return physics::keep_where(met, n, tagged, out);
 }
 
-// Every level of the tree as box columns (leaf: the node's index), into
-// `cols` (kept between builds: small problems rebuild often, and allocations
-// were a visible part of a 1D rebuild).
+// Every level of the tree as box columns (leaf: the node's index).
 template <int Dim>
-void level_columns(const ChunkLevels<Dim>& levels, std::vector<BoxColumns<Dim>>& cols) {
-    cols.resize(levels.size());
+std::vector<BoxColumns<Dim>> level_columns(const ChunkLevels<Dim>& levels) {
+    std::vector<BoxColumns<Dim>> cols(levels.size());
     for (std::size_t l = 0; l < levels.size(); ++l) {
         cols[l].resize(levels[l].size());
         for (std::size_t k = 0; k < levels[l].size(); ++k)
             cols[l].set(k, static_cast<std::uint32_t>(k), levels[l][k]);
     }
+    return cols;
 }
 
 // Scratch of one thread's walks.
@@ -447,14 +446,15 @@ struct WalkScratch {
     UninitialisedVector<std::uint32_t> frontier, next, flag;
 };
 
-// One thread's scratch for the query, kept between builds in thread-local
-// storage (TBB's workers live as long as the process).
+// One thread's scratch for the query's loop bodies, kept between builds in
+// thread-local storage (TBB's workers live as long as the process). Only a
+// body uses it, and a body calls nothing that could run another build's
+// body on this thread; what a whole build shares stays in the build.
 template <int Dim>
 struct QueryScratch {
     WalkScratch walk;
     UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at, slots;
     BoxColumns<Dim> group_near, near;
-    std::vector<BoxColumns<Dim>> tree; // the tree's levels: the building thread's only
     static QueryScratch& of_this_thread() {
         thread_local QueryScratch scratch;
         return scratch;
@@ -548,8 +548,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
 
     // Per leaf: its particles' lists, back to back; counts go to offset[i + 1].
     const auto& leaves = levels[0];
-    auto& cols = QueryScratch<Dim>::of_this_thread().tree;
-    level_columns(levels, cols);
+    const std::vector<BoxColumns<Dim>> cols = level_columns(levels);
     auto& found = scratch_; // kept between builds: no fresh pages to fault in
     found.resize(leaves.size());
     // One tree walk per group of kFan leaves (the level above them), then

@@ -1,5 +1,7 @@
 #include "engine/step_graph.hpp"
 
+#include "engine/edge_reduction.hpp"
+
 #include <tbb/flow_graph.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -83,8 +85,11 @@ void StepGraph::build(std::vector<Stage> stages, const BlockHalos& halos) {
                     ? std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
                           g, [this, s, b](const tbb::flow::continue_msg&) { run_node(s, b); })
                     : nullptr);
+    // Wired without the edges others imply: the same waits, fewer messages.
+    const std::vector<NodeEdge> wired = without_implied_edges(edges_, stages_.size(), blocks_);
+    wired_edges_ = wired.size();
     std::vector<char> has_pred(impl_->nodes.size(), 0);
-    for (const NodeEdge& e : edges_) {
+    for (const NodeEdge& e : wired) {
         auto& from = *impl_->nodes[e.from_stage * blocks_ + e.from_block];
         auto& to = *impl_->nodes[e.to_stage * blocks_ + e.to_block];
         tbb::flow::make_edge(from, to);

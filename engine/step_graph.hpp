@@ -85,7 +85,10 @@ public:
     const std::vector<Stage>& stages() const { return stages_; }
     // Per stage, per block: the last run's timing.
     const std::vector<std::vector<NodeRun>>& last_runs() const { return runs_; }
+    // The declared waits (edges from every conflicting node), and how many of
+    // them the graph schedule wires: those no other path implies.
     std::size_t edge_count() const { return edges_.size(); }
+    std::size_t wired_edge_count() const { return wired_edges_; }
     // The last run's work and its spans in graph and in barrier mode (see
     // engine/critical_path.hpp), from its node timings; inactive blocks count 0.
     WorkSpan work_and_span() const;
@@ -110,6 +113,7 @@ private:
     std::vector<Stage> stages_;
     std::size_t blocks_ = 0;
     std::vector<NodeEdge> edges_;
+    std::size_t wired_edges_ = 0;
     std::vector<std::vector<NodeRun>> runs_;
     std::vector<char> active_;
     std::int64_t step_start_ns_ = 0;
