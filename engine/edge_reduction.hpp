@@ -1,8 +1,9 @@
 // The step graph's edges less those implied by others: u -> v is dropped when
 // v also waits for some w that waits for u, directly or not. Each node then
 // signals fewer successors per step (in the graph schedule each edge is a
-// message; a node's halo makes about 20) while every node still waits for
-// exactly the nodes it waited for before, so results and spans are the same.
+// message; 12-26 per node in bench_step's boxes, half of them implied), while
+// every node still waits for exactly the nodes it waited for before, so the
+// results and the spans are the same.
 //
 //   const auto wired = engine::without_implied_edges(edges, stages, blocks);
 #pragma once
