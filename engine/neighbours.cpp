@@ -486,10 +486,7 @@ candidate_leaves(const ChunkLevels<Dim>& levels, const std::vector<BoxColumns<Di
             resize_for_overwrite(walk.flag, m);
             mark_within_reach<Dim>(cols[l - 1], near.centre, near.half, near.rmax, wrap,
                                    walk.flag.data(), first, m);
-            for (std::size_t k = 0; k < m; ++k) { // branch-free: written always, kept when met
-                walk.next[kept] = first + static_cast<std::uint32_t>(k);
-                kept += walk.flag[k];
-            }
+            kept += physics::positions_where(walk.flag.data(), m, first, walk.next.data() + kept);
         }
         walk.next.resize(kept);
         std::swap(walk.frontier, walk.next);
@@ -498,16 +495,12 @@ candidate_leaves(const ChunkLevels<Dim>& levels, const std::vector<BoxColumns<Di
 }
 
 // The boxes of `from` flagged, in order, into `to`: the kept entries'
-// positions first (branch-free), then only those copied (a quarter or so).
+// positions first, then only those copied (a quarter or so).
 template <int Dim>
 void keep_flagged(const BoxColumns<Dim>& from, const std::uint32_t* flag, BoxColumns<Dim>& to,
                   UninitialisedVector<std::uint32_t>& kept_at) {
     resize_for_overwrite(kept_at, from.size());
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < from.size(); ++k) {
-        kept_at[kept] = static_cast<std::uint32_t>(k);
-        kept += flag[k];
-    }
+    const std::size_t kept = physics::positions_where(flag, from.size(), 0, kept_at.data());
     to.resize(kept);
     for (std::size_t c = 0; c < kept; ++c)
         to.set(c, from, kept_at[c]);

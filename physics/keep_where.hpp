@@ -71,6 +71,18 @@ inline std::size_t keep_where_avx512(const std::uint32_t* flag, std::size_t n, c
 
 // Copies from[k] for every k < n with flag[k] == 1 (flags are 0 or 1), in
 // order, to `to`; returns how many. Writes up to kKeepSlack entries past them.
+// The positions offset + k of the entries with flag[k] == 1 (flags are 0 or
+// 1), in order, into `to` (room for n); returns how many. Branch-free.
+inline std::size_t positions_where(const std::uint32_t* flag, std::size_t n, std::uint32_t offset,
+                                   std::uint32_t* to) {
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        to[kept] = offset + static_cast<std::uint32_t>(k);
+        kept += flag[k];
+    }
+    return kept;
+}
+
 // T: std::uint32_t or double.
 template <class T>
 std::size_t keep_where(const std::uint32_t* flag, std::size_t n, const T* from, T* to) {

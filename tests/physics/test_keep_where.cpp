@@ -67,3 +67,17 @@ TEST(KeepWhere, DoublesEqualCopyIfForEveryLength) {
     check_all_lengths<double>(
         [](std::mt19937& r) { return std::uniform_real_distribution<double>(-1e3, 1e3)(r); });
 }
+
+TEST(KeepWhere, PositionsAreTheFlaggedIndicesPlusTheOffset) {
+    std::mt19937 rng(11);
+    for (std::size_t n = 0; n <= 40; ++n) {
+        std::vector<std::uint32_t> flag(n), want;
+        for (std::size_t k = 0; k < n; ++k) {
+            flag[k] = static_cast<std::uint32_t>(rng() % 2);
+            if (flag[k]) want.push_back(static_cast<std::uint32_t>(100 + k));
+        }
+        std::vector<std::uint32_t> out(n);
+        ASSERT_EQ(physics::positions_where(flag.data(), n, 100, out.data()), want.size());
+        EXPECT_TRUE(std::equal(want.begin(), want.end(), out.begin())) << "n = " << n;
+    }
+}
