@@ -1,18 +1,20 @@
 // The innermost test of the neighbour search: which particles of a leaf (a run
 // of at most kLeafSize consecutive particles) lie within max(r_a, r_b) of a
-// particle a, self excluded. Their indices are written branch-free: the
-// function may write every one of the kLeafSize slots at `out`, puts the
-// neighbours first, in index order, and returns how many there are.
+// particle a, self excluded, as a bit mask (bit k: particle first + k). The
+// search keeps masks, not indices, because one mask serves both sides of a
+// pair of leaves: r_ab and max(r_a, r_b) come out the same bits whichever
+// particle asks (a - b is exactly -(b - a), and so is its minimum image).
 //
-//   std::uint32_t slots[engine::kLeafSize];
-//   const auto k = engine::leaf_neighbours<3>(xa, ra, a, leaf, wrap, slots);
+//   const std::uint32_t hits = engine::leaf_hits<3>(xa, ra, a, leaf, wrap);
+//   std::uint32_t slots[engine::kLeafSize];              // may all be written
+//   const auto k = engine::hit_indices(hits, leaf.first, slots);
 //
 // With AVX-512 (the default native build on this project's machines) the 16
-// candidates are two 8-wide vectors, and the indices of the neighbours are
-// compressed in a register and stored at once. Elsewhere a vector loop writes
-// a mask and a scalar loop appends. The same arithmetic in both (minimum
-// image, r^2 summed over axes in order), so both give the lists of the brute
-// force definition; tests/engine/test_leaf_pairs.cpp checks them against it.
+// candidates are two 8-wide vectors, and hit_indices compresses the indices
+// in a register and stores them at once. Elsewhere a vector loop and a bit
+// loop do the same. The same arithmetic in both (minimum image, r^2 summed
+// over axes in order), so both give the brute force definition's sets;
+// tests/engine/test_leaf_pairs.cpp checks them against it.
 #pragma once
 
 #include "physics/periodic.hpp"
@@ -49,10 +51,10 @@ LeafSpan<Dim> leaf_span(const std::array<const double*, Dim>& x, const double* r
 }
 
 template <int Dim>
-std::uint32_t leaf_neighbours_portable(const std::array<double, Dim>& xa, double ra,
-                                       std::uint32_t a, const LeafSpan<Dim>& leaf,
-                                       const physics::PeriodicWrap<Dim>& wrap, std::uint32_t* out) {
-    std::int64_t keep[kLeafSize];
+std::uint32_t leaf_hits_portable(const std::array<double, Dim>& xa, double ra, std::uint32_t a,
+                                 const LeafSpan<Dim>& leaf,
+                                 const physics::PeriodicWrap<Dim>& wrap) {
+    std::uint32_t keep[kLeafSize];
     const std::array<const double*, Dim> xb = leaf.x;
     const double* rb = leaf.radius;
 #pragma omp simd
@@ -63,15 +65,22 @@ std::uint32_t leaf_neighbours_portable(const std::array<double, Dim>& xa, double
             r2 += dx * dx;
         }
         const double reach = ra > rb[k] ? ra : rb[k];
-        keep[k] = static_cast<std::int64_t>(r2 < reach * reach);
+        keep[k] = static_cast<std::uint32_t>(r2 < reach * reach) << k;
     }
+    std::uint32_t hits = 0;
+    for (std::uint32_t k = 0; k < leaf.count; ++k)
+        hits |= keep[k];
     const std::uint32_t self = a - leaf.first; // wraps to a huge value when a is elsewhere
-    if (self < leaf.count) keep[self] = 0;
+    return self < leaf.count ? hits & ~(1u << self) : hits;
+}
+
+// The particles first + k for each bit k of `hits`, in order, at `out`; may
+// write all kLeafSize slots. Returns how many.
+inline std::uint32_t hit_indices_portable(std::uint32_t hits, std::uint32_t first,
+                                          std::uint32_t* out) {
     std::uint32_t kept = 0;
-    for (std::uint32_t k = 0; k < leaf.count; ++k) {
-        out[kept] = leaf.first + k;
-        kept += static_cast<std::uint32_t>(keep[k]);
-    }
+    for (; hits; hits &= hits - 1)
+        out[kept++] = first + static_cast<std::uint32_t>(__builtin_ctz(hits));
     return kept;
 }
 
@@ -111,36 +120,49 @@ __mmask8 within_reach(const std::array<double, Dim>& xa, double ra, const LeafSp
 } // namespace detail
 
 template <int Dim>
-std::uint32_t leaf_neighbours_avx512(const std::array<double, Dim>& xa, double ra, std::uint32_t a,
-                                     const LeafSpan<Dim>& leaf,
-                                     const physics::PeriodicWrap<Dim>& wrap, std::uint32_t* out) {
-    static_assert(kLeafSize == 16, "two 8-wide halves and one 16-wide index vector");
+std::uint32_t leaf_hits_avx512(const std::array<double, Dim>& xa, double ra, std::uint32_t a,
+                               const LeafSpan<Dim>& leaf, const physics::PeriodicWrap<Dim>& wrap) {
+    static_assert(kLeafSize == 16, "two 8-wide halves");
     const unsigned lanes = leaf.count >= 16 ? 0xFFFFu : (1u << leaf.count) - 1u;
     const auto low = static_cast<__mmask8>(lanes & 0xFFu);
     const auto high = static_cast<__mmask8>(lanes >> 8);
-    unsigned hit = detail::within_reach<Dim>(xa, ra, leaf, wrap, 0, low);
+    unsigned hits = detail::within_reach<Dim>(xa, ra, leaf, wrap, 0, low);
     if (high)
-        hit |= static_cast<unsigned>(detail::within_reach<Dim>(xa, ra, leaf, wrap, 8, high)) << 8;
+        hits |= static_cast<unsigned>(detail::within_reach<Dim>(xa, ra, leaf, wrap, 8, high)) << 8;
     const std::uint32_t self = a - leaf.first;
-    if (self < leaf.count) hit &= ~(1u << self);
+    return self < leaf.count ? hits & ~(1u << self) : hits;
+}
+
+inline std::uint32_t hit_indices_avx512(std::uint32_t hits, std::uint32_t first,
+                                        std::uint32_t* out) {
+    static_assert(kLeafSize == 16, "one 16-wide index vector");
     const __m512i index =
-        _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(leaf.first)),
+        _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(first)),
                          _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
     // Compress in a register, then one plain store: the memory form of the
     // compress is microcoded and slow on Zen 4.
-    _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(static_cast<__mmask16>(hit), index));
-    return static_cast<std::uint32_t>(__builtin_popcount(hit));
+    _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(static_cast<__mmask16>(hits), index));
+    return static_cast<std::uint32_t>(__builtin_popcount(hits));
 }
 #endif
 
+// Bit k set where particle first + k of the leaf lies within max(r_a, r_b)
+// of a (xa, ra), self excluded.
 template <int Dim>
-std::uint32_t leaf_neighbours(const std::array<double, Dim>& xa, double ra, std::uint32_t a,
-                              const LeafSpan<Dim>& leaf, const physics::PeriodicWrap<Dim>& wrap,
-                              std::uint32_t* out) {
+std::uint32_t leaf_hits(const std::array<double, Dim>& xa, double ra, std::uint32_t a,
+                        const LeafSpan<Dim>& leaf, const physics::PeriodicWrap<Dim>& wrap) {
 #if defined(__AVX512F__)
-    return leaf_neighbours_avx512<Dim>(xa, ra, a, leaf, wrap, out);
+    return leaf_hits_avx512<Dim>(xa, ra, a, leaf, wrap);
 #else
-    return leaf_neighbours_portable<Dim>(xa, ra, a, leaf, wrap, out);
+    return leaf_hits_portable<Dim>(xa, ra, a, leaf, wrap);
+#endif
+}
+
+inline std::uint32_t hit_indices(std::uint32_t hits, std::uint32_t first, std::uint32_t* out) {
+#if defined(__AVX512F__)
+    return hit_indices_avx512(hits, first, out);
+#else
+    return hit_indices_portable(hits, first, out);
 #endif
 }
 

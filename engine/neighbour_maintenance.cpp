@@ -131,26 +131,36 @@ void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
 
     // Halo of each block: the blocks holding its particles' neighbours.
     const std::size_t nb = block_count(n);
-    halos_.assign(nb, {});
+    halos_.resize(nb); // each cleared below: their storage is kept
     tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
-        std::vector<char> mark(nb, 0);
+        thread_local std::vector<std::uint8_t> mark;
+        thread_local std::vector<std::uint32_t> block;
+        mark.assign(nb, 0);
         mark[b] = 1;
-        for (std::size_t i = b * block_size_; i < std::min(n, (b + 1) * block_size_); ++i) {
-            // Sorted lists: one division per block met. Long lists (3D) jump
-            // to the next block with a search; short ones (1D, 2D) walk, whose
-            // branches predict better than a search's.
-            const auto list = lists_.of(i);
-            for (auto j = list.begin(); j != list.end();) {
-                const std::size_t c = *j / block_size_;
-                mark[c] = 1;
-                const std::size_t next_block = (c + 1) * block_size_;
-                if (list.size() > 64)
-                    j = std::lower_bound(j, list.end(), next_block);
-                else
-                    while (j != list.end() && *j < next_block)
-                        ++j;
+        // The block's lists are one run of the index: each entry's block by
+        // a multiplication (a division per entry cost more than the rest),
+        // corrected where rounding crossed a multiple of the block size.
+        const std::uint64_t size = block_size_;
+        const double per_block = 1.0 / static_cast<double>(size);
+        const std::uint32_t* index = lists_.index.data();
+        const std::uint64_t end = lists_.offset[std::min(n, (b + 1) * block_size_)];
+        constexpr std::uint64_t kChunk = 512;
+        block.resize(kChunk);
+        for (std::uint64_t k0 = lists_.offset[b * block_size_]; k0 < end; k0 += kChunk) {
+            const std::size_t m = static_cast<std::size_t>(std::min(kChunk, end - k0));
+            const std::uint32_t* j = index + k0;
+            std::uint32_t* c = block.data();
+#pragma omp simd
+            for (std::size_t k = 0; k < m; ++k) {
+                auto q = static_cast<std::uint64_t>(static_cast<double>(j[k]) * per_block);
+                q -= static_cast<std::uint64_t>(q * size > j[k]);
+                q += static_cast<std::uint64_t>((q + 1) * size <= j[k]);
+                c[k] = static_cast<std::uint32_t>(q);
             }
+            for (std::size_t k = 0; k < m; ++k)
+                mark[c[k]] = 1;
         }
+        halos_[b].clear();
         for (std::size_t c = 0; c < nb; ++c)
             if (mark[c]) halos_[b].push_back(static_cast<std::uint32_t>(c));
     });

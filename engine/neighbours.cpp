@@ -9,11 +9,16 @@
 #include <nanoflann.hpp>
 #include <tbb/parallel_for.h>
 
+#if defined(__AVX512BW__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -429,6 +434,25 @@ inline std::size_t leaves_met(const std::uint32_t* leaf, const std::uint32_t* fl
     return physics::keep_where(met, n, tagged, out);
 }
 
+// The 16 x 16 bit matrix with rows[k] as row k, transposed: bit k of
+// column j at to[j * stride] is bit j of rows[k].
+inline void transpose_masks(const std::uint16_t* rows, std::uint16_t* to, std::size_t stride) {
+    static_assert(kLeaf == 16, "16-bit masks");
+#if defined(__AVX512BW__) && defined(__AVX512VL__)
+    const __m256i matrix = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows));
+    for (std::uint32_t j = 0; j < kLeaf; ++j) // the rows with bit j: one instruction
+        to[j * stride] =
+            _mm256_test_epi16_mask(matrix, _mm256_set1_epi16(static_cast<short>(1u << j)));
+#else
+    std::uint16_t column[kLeaf] = {};
+    for (std::uint32_t k = 0; k < kLeaf; ++k)
+        for (std::uint32_t bits = rows[k]; bits; bits &= bits - 1)
+            column[__builtin_ctz(bits)] |= static_cast<std::uint16_t>(1u << k);
+    for (std::uint32_t j = 0; j < kLeaf; ++j)
+        to[j * stride] = column[j];
+#endif
+}
+
 // Every level of the tree as box columns (leaf: the node's index).
 template <int Dim>
 std::vector<BoxColumns<Dim>> level_columns(const ChunkLevels<Dim>& levels) {
@@ -453,7 +477,8 @@ struct WalkScratch {
 template <int Dim>
 struct QueryScratch {
     WalkScratch walk;
-    UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at, slots;
+    UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at, position, first;
+    UninitialisedVector<std::uint16_t> masks;
     BoxColumns<Dim> group_near, near;
     static QueryScratch& of_this_thread() {
         thread_local QueryScratch scratch;
@@ -539,21 +564,23 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
         throw std::length_error("the neighbour search holds at most 2^31 leaves, not " +
                                 std::to_string(levels[0].size()));
 
-    // Per leaf: its particles' lists, back to back; counts go to offset[i + 1].
+    // Each pair of leaves is tested once, by the earlier leaf (phase 1):
+    // bit masks per row, which the later leaf reads transposed (phase 2), so
+    // half the pair tests of asking from both sides.
     const auto& leaves = levels[0];
     const std::vector<BoxColumns<Dim>> cols = level_columns(levels);
-    auto& found = scratch_; // kept between builds: no fresh pages to fault in
-    found.resize(leaves.size());
-    // One tree walk per group of kFan leaves (the level above them), then
-    // each leaf filters the group's candidates, and each particle its leaf's:
-    // vector loops over columns instead of a branchy walk per leaf.
+    tiles_.resize(leaves.size()); // kept between builds: no fresh pages to fault in
+    scratch_.resize(leaves.size());
+    // Phase 1: one tree walk per group of kFan leaves (the level above them),
+    // then each leaf filters the group's candidates, and each particle its
+    // leaf's: vector loops over columns instead of a branchy walk per leaf.
     const auto& groups = levels.size() > 1 ? levels[1] : levels[0];
     const bool groups_are_leaves = levels.size() == 1;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups.size(), 1), [&](const auto& r) {
         auto& scratch = QueryScratch<Dim>::of_this_thread();
         auto& walk = scratch.walk;
         auto &flag = scratch.flag, &tagged = scratch.tagged, &met = scratch.met;
-        auto &hit = scratch.hit, &kept_at = scratch.kept_at, &slots = scratch.slots;
+        auto &hit = scratch.hit, &kept_at = scratch.kept_at, &position = scratch.position;
         auto &group_near = scratch.group_near, &near = scratch.near;
         const physics::PeriodicWrap<Dim> open; // no period: the identity
         for (std::size_t g = r.begin(); g != r.end(); ++g) {
@@ -569,36 +596,108 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                 mark_within_reach<Dim>(group_near, own.centre, own.half, own.rmax, wrap,
                                        flag.data());
                 keep_flagged<Dim>(group_near, flag.data(), near, kept_at);
-                const std::size_t nn = near.size();
-                flag.resize(nn);
-                tagged.resize(nn);
-                met.resize(nn);
-                hit.resize(nn + physics::kKeepSlack);
-                auto& out = found[a];
-                out.clear();
+                // This leaf's tiles: the candidates from itself on (in index order).
+                const std::size_t later = static_cast<std::size_t>(
+                    std::lower_bound(near.leaf.begin(), near.leaf.end(), a) - near.leaf.begin());
+                const std::size_t nt = near.size() - later;
+                LeafTiles& tiles = tiles_[a];
+                tiles.rows.assign(nt * kLeaf, 0);
+                resize_for_overwrite(flag, nt);
+                resize_for_overwrite(tagged, nt);
+                resize_for_overwrite(met, nt);
+                resize_for_overwrite(hit, nt + physics::kKeepSlack);
+                if (position.size() < nt) {
+                    resize_for_overwrite(position, nt);
+                    std::iota(position.begin(), position.end(), 0u);
+                }
                 for (std::uint32_t i = own.first; i < own.last; ++i) {
                     std::array<double, Dim> xi;
                     for (int d = 0; d < Dim; ++d)
                         xi[d] = x[d][i];
                     const double ri = radius[i];
-                    mark_within_reach<Dim, true>(near, xi, {}, ri, wrap, flag.data());
-                    const std::size_t nh = leaves_met(near.leaf.data(), flag.data(), nn,
+                    mark_within_reach<Dim, true>(near, xi, {}, ri, wrap, flag.data(), later, nt);
+                    const std::size_t nh = leaves_met(position.data(), flag.data(), nt,
                                                       tagged.data(), met.data(), hit.data());
-                    // Room for every candidate here (the kernel writes whole
-                    // leaves), then only the neighbours to the leaf's lists:
-                    // the lists grow only as the neighbours do.
-                    if (slots.size() < nh * kLeaf) resize_for_overwrite(slots, nh * kLeaf);
-                    std::size_t used = 0;
+                    std::uint16_t* row = tiles.rows.data() + (i - own.first);
                     for (std::size_t c = 0; c < nh; ++c) {
-                        const ChunkNode<Dim>& leaf = leaves[hit[c] & ~kWrapBit];
-                        used += leaf_neighbours<Dim>(
+                        const std::uint32_t t = hit[c] & ~kWrapBit;
+                        const ChunkNode<Dim>& leaf = leaves[near.leaf[later + t]];
+                        row[t * kLeaf] = static_cast<std::uint16_t>(leaf_hits<Dim>(
                             xi, ri, i, leaf_span<Dim>(x, radius, leaf.first, leaf.last),
-                            hit[c] & kWrapBit ? wrap : open, slots.data() + used);
+                            hit[c] & kWrapBit ? wrap : open));
                     }
-                    out.insert(out.end(), slots.data(), slots.data() + used);
-                    lists.offset[i + 1] = used;
                 }
+                // Only the tiles with a pair: phase 2 reads each of them.
+                resize_for_overwrite(tiles.leaf, nt);
+                std::size_t kept = 0;
+                for (std::size_t t = 0; t < nt; ++t) {
+                    const std::uint16_t* rows = tiles.rows.data() + t * kLeaf;
+                    if (std::none_of(rows, rows + kLeaf, [](std::uint16_t m) { return m != 0; }))
+                        continue;
+                    tiles.leaf[kept] = near.leaf[later + t];
+                    std::copy_n(rows, kLeaf, tiles.rows.data() + kept * kLeaf);
+                    ++kept;
+                }
+                tiles.leaf.resize(kept);
+                tiles.rows.resize(kept * kLeaf);
             }
+        }
+    });
+    // The earlier leaves' tiles of each leaf: (leaf, tile) in leaf order.
+    lower_offset_.assign(leaves.size() + 1, 0);
+    for (std::size_t a = 0; a < leaves.size(); ++a)
+        for (const std::uint32_t c : tiles_[a].leaf)
+            if (c != a) ++lower_offset_[c + 1];
+    for (std::size_t b = 0; b < leaves.size(); ++b)
+        lower_offset_[b + 1] += lower_offset_[b];
+    resize_for_overwrite(lower_, lower_offset_.back());
+    {
+        std::vector<std::uint64_t> fill(lower_offset_.begin(), lower_offset_.end() - 1);
+        for (std::size_t a = 0; a < leaves.size(); ++a)
+            for (std::size_t t = 0; t < tiles_[a].leaf.size(); ++t)
+                if (const std::uint32_t c = tiles_[a].leaf[t]; c != a)
+                    lower_[fill[c]++] = std::uint64_t{a} << 32 | t;
+    }
+    // Phase 2: each leaf's lists, from its earlier leaves' tiles transposed
+    // and its own tiles' rows, in leaf order: sorted.
+    auto& found = scratch_;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 8), [&](const auto& r) {
+        auto& scratch = QueryScratch<Dim>::of_this_thread();
+        auto &masks = scratch.masks, &first = scratch.first;
+        for (std::size_t b = r.begin(); b != r.end(); ++b) {
+            const ChunkNode<Dim>& own = leaves[b];
+            const std::size_t n_lower = lower_offset_[b + 1] - lower_offset_[b];
+            const LeafTiles& mine = tiles_[b];
+            const std::size_t nc = n_lower + mine.leaf.size();
+            // masks[row * nc + c]: own particle `row` against candidate leaf c.
+            resize_for_overwrite(masks, nc * kLeaf);
+            resize_for_overwrite(first, nc);
+            for (std::size_t c = 0; c < n_lower; ++c) {
+                const std::uint64_t entry = lower_[lower_offset_[b] + c];
+                const auto a = static_cast<std::uint32_t>(entry >> 32);
+                transpose_masks(tiles_[a].rows.data() + (entry & 0xFFFFFFFFu) * kLeaf,
+                                masks.data() + c, nc);
+                first[c] = leaves[a].first;
+            }
+            for (std::size_t t = 0; t < mine.leaf.size(); ++t) {
+                for (std::uint32_t k = 0; k < kLeaf; ++k)
+                    masks[k * nc + n_lower + t] = mine.rows[t * kLeaf + k];
+                first[n_lower + t] = leaves[mine.leaf[t]].first;
+            }
+            std::size_t total = 0;
+            for (const std::uint16_t m : masks)
+                total += static_cast<std::size_t>(__builtin_popcount(m));
+            auto& out = found[b];
+            resize_for_overwrite(out, total + kLeaf); // hit_indices may write a whole leaf
+            std::size_t used = 0;
+            for (std::uint32_t i = own.first; i < own.last; ++i) {
+                const std::uint16_t* row = masks.data() + (i - own.first) * nc;
+                const std::size_t start = used;
+                for (std::size_t c = 0; c < nc; ++c)
+                    used += hit_indices(row[c], first[c], out.data() + used);
+                lists.offset[i + 1] = used - start;
+            }
+            out.resize(total);
         }
     });
     times.query = lap();

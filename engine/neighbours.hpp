@@ -67,7 +67,18 @@ public:
                NeighbourLists& out, SearchProfile* profile = nullptr) const;
 
 private:
+    // Per leaf of a build: the leaves from it on (itself included) that hold
+    // a neighbour of one of its particles, and for each one mask per own
+    // particle (kLeafSize of them: bit k for that leaf's particle k).
+    struct LeafTiles {
+        UninitialisedVector<std::uint32_t> leaf;
+        UninitialisedVector<std::uint16_t> rows;
+    };
     Box<Dim> box_;
+    // Scratch kept between builds, one build at a time:
+    mutable std::vector<LeafTiles> tiles_;
+    mutable std::vector<std::uint64_t> lower_offset_;  // per leaf: its range of lower_
+    mutable UninitialisedVector<std::uint64_t> lower_; // (earlier leaf << 32 | its tile)
     mutable std::vector<UninitialisedVector<std::uint32_t>> scratch_; // per leaf: its lists
     mutable std::vector<std::uint64_t> key_scratch_; // Morton keys of the positions
 };

@@ -1,7 +1,9 @@
 // The neighbour search's innermost test (engine/leaf_pairs.hpp): for leaves of
 // every length from 1 to 16, with the query particle inside or outside the
 // leaf, in open and periodic boxes, the vector kernel and the portable one
-// both return exactly the brute-force set, in index order, self excluded.
+// both return exactly the brute-force set, in index order, self excluded; and
+// a pair's bit is the same whichever of its particles asks, which the search
+// needs to hand one test's answer to both sides.
 #include "engine/leaf_pairs.hpp"
 
 #include <gtest/gtest.h>
@@ -75,10 +77,11 @@ void expect_kernels_match_brute_force(const physics::PeriodicWrap<Dim>& wrap, un
                 // Slots past the returned count are scratch: poison them to see they are ignored.
                 std::vector<std::uint32_t> fast(engine::kLeafSize, 999u),
                     portable(engine::kLeafSize, 999u);
-                const auto nf =
-                    engine::leaf_neighbours<Dim>(xa, cloud.radius[a], a, leaf, wrap, fast.data());
-                const auto np = engine::leaf_neighbours_portable<Dim>(xa, cloud.radius[a], a, leaf,
-                                                                      wrap, portable.data());
+                const auto nf = engine::hit_indices(
+                    engine::leaf_hits<Dim>(xa, cloud.radius[a], a, leaf, wrap), first, fast.data());
+                const auto np = engine::hit_indices_portable(
+                    engine::leaf_hits_portable<Dim>(xa, cloud.radius[a], a, leaf, wrap), first,
+                    portable.data());
                 fast.resize(nf);
                 portable.resize(np);
                 ASSERT_EQ(fast, expected) << "leaf [" << first << ", " << last << "), a = " << a;
@@ -90,6 +93,38 @@ void expect_kernels_match_brute_force(const physics::PeriodicWrap<Dim>& wrap, un
     // to half of them neighbours (6 % in the open 3D box, 29 % on the line).
     EXPECT_GT(kept_total, tested_total / 20);
     EXPECT_LT(kept_total, tested_total / 2);
+}
+
+// Every pair of a random cloud (periodic, so that many pairs are minimum
+// images), asked from both sides: the bits agree, in both kernels. Particles
+// are one-particle leaves, so that each bit is one pair's answer.
+template <int Dim>
+void expect_hits_symmetric(const physics::PeriodicWrap<Dim>& wrap, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    // Unequal radii: a test of r_ab against the asker's radius alone fails here.
+    const Cloud<Dim> cloud = random_cloud<Dim>(80, rng);
+    const auto x = cloud.columns();
+    std::size_t hits = 0;
+    for (std::uint32_t a = 0; a < 80; ++a)
+        for (std::uint32_t b = 0; b < 80; ++b) {
+            std::array<double, Dim> xa, xb;
+            for (int d = 0; d < Dim; ++d)
+                xa[d] = cloud.x[d][a], xb[d] = cloud.x[d][b];
+            const auto leaf_a = engine::leaf_span<Dim>(x, cloud.radius.data(), a, a + 1);
+            const auto leaf_b = engine::leaf_span<Dim>(x, cloud.radius.data(), b, b + 1);
+            const auto ab = engine::leaf_hits<Dim>(xa, cloud.radius[a], a, leaf_b, wrap);
+            const auto ba = engine::leaf_hits<Dim>(xb, cloud.radius[b], b, leaf_a, wrap);
+            ASSERT_EQ(ab, ba) << "a = " << a << ", b = " << b;
+            ASSERT_EQ(engine::leaf_hits_portable<Dim>(xa, cloud.radius[a], a, leaf_b, wrap), ab);
+            hits += ab;
+        }
+    EXPECT_GT(hits, 80u); // neighbours found, not an empty agreement
+}
+
+TEST(LeafPairs, HitsAgreeFromBothSides) {
+    expect_hits_symmetric<3>(physics::PeriodicWrap<3>({1.0, 1.0, 1.0}), 5);
+    expect_hits_symmetric<2>(physics::PeriodicWrap<2>({1.0, 0.0}), 6);
+    expect_hits_symmetric<1>(physics::PeriodicWrap<1>({1.0}), 7);
 }
 
 TEST(LeafPairs, OpenBox3D) {

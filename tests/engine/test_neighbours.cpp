@@ -2,6 +2,7 @@
 // (periodic included), in any store order and for any thread count; the
 // interaction lists hold exactly the pairs inside either support; and the
 // classic lattice count: 57 within 2h for the cubic kernel at hfact 1.2.
+#include "engine/neighbour_maintenance.hpp"
 #include "engine/neighbours.hpp"
 #include "support/lattice.hpp"
 
@@ -30,6 +31,23 @@ uniform_unit_cloud(std::size_t n, double rmin, double rmax, unsigned seed) {
     for (auto& r : radius)
         r = rr(rng);
     return {std::move(x), std::move(radius)};
+}
+
+// Per block of consecutive particles: itself and the blocks of its
+// particles' neighbours, ascending, by the definition.
+engine::BlockHalos halos_by_division(const engine::NeighbourLists& lists, std::size_t block_size,
+                                     std::size_t n) {
+    engine::BlockHalos halos((n + block_size - 1) / block_size);
+    for (std::size_t b = 0; b < halos.size(); ++b) {
+        std::vector<std::uint32_t> met{static_cast<std::uint32_t>(b)};
+        for (std::size_t i = b * block_size; i < std::min(n, (b + 1) * block_size); ++i)
+            for (const auto j : lists.of(i))
+                met.push_back(static_cast<std::uint32_t>(j / block_size));
+        std::sort(met.begin(), met.end());
+        met.erase(std::unique(met.begin(), met.end()), met.end());
+        halos[b].assign(met.begin(), met.end());
+    }
+    return halos;
 }
 
 template <int Dim>
@@ -133,7 +151,9 @@ void expect_exact_lists_from_curve_cells(unsigned seed) {
                                                     : kind < 5 ? 0.2 * h_void
                                                                : h_void;
     }
-    engine::NeighbourMaintenance<Dim> nm(box, 2.0, 0.3, 64);
+    // Blocks of 49: j * (1 / 49) rounds below j / 49 for j = 49 2^k, where
+    // the halos' block of an entry needs its correction.
+    engine::NeighbourMaintenance<Dim> nm(box, 2.0, 0.3, 49);
     nm.rebuild(p);
     if (Dim > 1) {
         EXPECT_GT(nm.last_profile().search_phases.leaves, (n + 15) / 16);
@@ -145,6 +165,7 @@ void expect_exact_lists_from_curve_cells(unsigned seed) {
     ASSERT_EQ(nm.lists().offset, brute.offset);
     ASSERT_EQ(nm.lists().index, brute.index);
     EXPECT_GT(nm.lists().total(), 4 * n);
+    EXPECT_EQ(nm.halos(), halos_by_division(nm.lists(), nm.block_size(), n));
 
     // The same cloud in store order shuffled: runs of 16, the same lists.
     std::vector<std::uint32_t> order(n);
