@@ -195,12 +195,15 @@ NeighbourLists kdtree_neighbours(const Box<Dim>& box, const std::array<const dou
 // (cells of the curve's tree, see leaf_ranges); each level above groups kFan
 // consecutive nodes. A node keeps its bounding box and the largest search
 // radius inside it, so one walk per group of leaves finds every leaf whose
-// particles may be within max(r_a, r_b) of one of the group's: the lists come
-// out symmetric and sorted, with no transposition.
+// particles may be within max(r_a, r_b) of one of the group's. Each pair of
+// leaves is then tested once, by the earlier leaf, whose bit masks the later
+// leaf reads transposed: the lists come out symmetric and sorted.
 namespace {
 
 constexpr auto kLeaf = static_cast<std::uint32_t>(kLeafSize);
-constexpr std::size_t kFan = 8;
+// 16, not 8: a group of 16 leaves walks the tree once for twice the leaves
+// (clumpy 40^3 turbulence state, 1 thread: the query 8 % cheaper; 32 no better).
+constexpr std::size_t kFan = 16;
 
 template <int Dim>
 struct ChunkNode {
@@ -435,12 +438,13 @@ inline std::size_t leaves_met(const std::uint32_t* leaf, const std::uint32_t* fl
 }
 
 // The 16 x 16 bit matrix with rows[k] as row k, transposed: bit k of
-// column j at to[j * stride] is bit j of rows[k].
-inline void transpose_masks(const std::uint16_t* rows, std::uint16_t* to, std::size_t stride) {
+// column j at to[j * stride] is bit j of rows[k]; columns j < columns only.
+inline void transpose_masks(const std::uint16_t* rows, std::uint16_t* to, std::size_t stride,
+                            std::uint32_t columns) {
     static_assert(kLeaf == 16, "16-bit masks");
 #if defined(__AVX512BW__) && defined(__AVX512VL__)
     const __m256i matrix = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows));
-    for (std::uint32_t j = 0; j < kLeaf; ++j) // the rows with bit j: one instruction
+    for (std::uint32_t j = 0; j < columns; ++j) // the rows with bit j: one instruction
         to[j * stride] =
             _mm256_test_epi16_mask(matrix, _mm256_set1_epi16(static_cast<short>(1u << j)));
 #else
@@ -448,9 +452,31 @@ inline void transpose_masks(const std::uint16_t* rows, std::uint16_t* to, std::s
     for (std::uint32_t k = 0; k < kLeaf; ++k)
         for (std::uint32_t bits = rows[k]; bits; bits &= bits - 1)
             column[__builtin_ctz(bits)] |= static_cast<std::uint16_t>(1u << k);
-    for (std::uint32_t j = 0; j < kLeaf; ++j)
+    for (std::uint32_t j = 0; j < columns; ++j)
         to[j * stride] = column[j];
 #endif
+}
+
+// One particle's list from its masks against nc candidate leaves (leaf c's
+// particles from first[c]): only the non-zero masks are expanded, since each
+// expansion stores a whole leaf's slots. May write kLeaf slots past the end.
+inline std::size_t emit_row(const std::uint16_t* masks, const std::uint32_t* first, std::size_t nc,
+                            std::uint32_t* out) {
+    std::size_t used = 0;
+#if defined(__AVX512BW__)
+    for (std::size_t c0 = 0; c0 < nc; c0 += 32) {
+        const auto lanes = static_cast<__mmask32>(nc - c0 >= 32 ? ~0u : (1u << (nc - c0)) - 1u);
+        const __m512i m = _mm512_maskz_loadu_epi16(lanes, masks + c0);
+        for (std::uint32_t set = _mm512_test_epi16_mask(m, m); set; set &= set - 1) {
+            const std::size_t c = c0 + static_cast<std::size_t>(__builtin_ctz(set));
+            used += hit_indices(masks[c], first[c], out + used);
+        }
+    }
+#else
+    for (std::size_t c = 0; c < nc; ++c)
+        if (masks[c]) used += hit_indices(masks[c], first[c], out + used);
+#endif
+    return used;
 }
 
 // Every level of the tree as box columns (leaf: the node's index).
@@ -477,7 +503,7 @@ struct WalkScratch {
 template <int Dim>
 struct QueryScratch {
     WalkScratch walk;
-    UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at, position, first;
+    UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at, position, first, pairs;
     UninitialisedVector<std::uint16_t> masks;
     BoxColumns<Dim> group_near, near;
     static QueryScratch& of_this_thread() {
@@ -581,6 +607,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
         auto& walk = scratch.walk;
         auto &flag = scratch.flag, &tagged = scratch.tagged, &met = scratch.met;
         auto &hit = scratch.hit, &kept_at = scratch.kept_at, &position = scratch.position;
+        auto& pairs = scratch.pairs;
         auto &group_near = scratch.group_near, &near = scratch.near;
         const physics::PeriodicWrap<Dim> open; // no period: the identity
         for (std::size_t g = r.begin(); g != r.end(); ++g) {
@@ -602,6 +629,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                 const std::size_t nt = near.size() - later;
                 LeafTiles& tiles = tiles_[a];
                 tiles.rows.assign(nt * kLeaf, 0);
+                pairs.assign(nt, 0);
                 resize_for_overwrite(flag, nt);
                 resize_for_overwrite(tagged, nt);
                 resize_for_overwrite(met, nt);
@@ -622,23 +650,27 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                     for (std::size_t c = 0; c < nh; ++c) {
                         const std::uint32_t t = hit[c] & ~kWrapBit;
                         const ChunkNode<Dim>& leaf = leaves[near.leaf[later + t]];
-                        row[t * kLeaf] = static_cast<std::uint16_t>(leaf_hits<Dim>(
+                        const std::uint32_t bits = leaf_hits<Dim>(
                             xi, ri, i, leaf_span<Dim>(x, radius, leaf.first, leaf.last),
-                            hit[c] & kWrapBit ? wrap : open));
+                            hit[c] & kWrapBit ? wrap : open);
+                        row[t * kLeaf] = static_cast<std::uint16_t>(bits);
+                        pairs[t] += static_cast<std::uint32_t>(__builtin_popcount(bits));
                     }
                 }
                 // Only the tiles with a pair: phase 2 reads each of them.
                 resize_for_overwrite(tiles.leaf, nt);
+                resize_for_overwrite(tiles.pairs, nt);
                 std::size_t kept = 0;
                 for (std::size_t t = 0; t < nt; ++t) {
-                    const std::uint16_t* rows = tiles.rows.data() + t * kLeaf;
-                    if (std::none_of(rows, rows + kLeaf, [](std::uint16_t m) { return m != 0; }))
-                        continue;
+                    if (pairs[t] == 0) continue;
                     tiles.leaf[kept] = near.leaf[later + t];
-                    std::copy_n(rows, kLeaf, tiles.rows.data() + kept * kLeaf);
+                    tiles.pairs[kept] = pairs[t];
+                    std::copy_n(tiles.rows.data() + t * kLeaf, kLeaf,
+                                tiles.rows.data() + kept * kLeaf);
                     ++kept;
                 }
                 tiles.leaf.resize(kept);
+                tiles.pairs.resize(kept);
                 tiles.rows.resize(kept * kLeaf);
             }
         }
@@ -670,32 +702,32 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
             const LeafTiles& mine = tiles_[b];
             const std::size_t nc = n_lower + mine.leaf.size();
             // masks[row * nc + c]: own particle `row` against candidate leaf c.
-            resize_for_overwrite(masks, nc * kLeaf);
+            const std::uint32_t count = own.last - own.first;
+            resize_for_overwrite(masks, nc * count);
             resize_for_overwrite(first, nc);
+            std::size_t total = 0;
             for (std::size_t c = 0; c < n_lower; ++c) {
                 const std::uint64_t entry = lower_[lower_offset_[b] + c];
                 const auto a = static_cast<std::uint32_t>(entry >> 32);
-                transpose_masks(tiles_[a].rows.data() + (entry & 0xFFFFFFFFu) * kLeaf,
-                                masks.data() + c, nc);
+                const auto t = static_cast<std::uint32_t>(entry);
+                transpose_masks(tiles_[a].rows.data() + t * kLeaf, masks.data() + c, nc, count);
                 first[c] = leaves[a].first;
+                total += tiles_[a].pairs[t];
             }
             for (std::size_t t = 0; t < mine.leaf.size(); ++t) {
-                for (std::uint32_t k = 0; k < kLeaf; ++k)
+                for (std::uint32_t k = 0; k < count; ++k)
                     masks[k * nc + n_lower + t] = mine.rows[t * kLeaf + k];
                 first[n_lower + t] = leaves[mine.leaf[t]].first;
+                total += mine.pairs[t];
             }
-            std::size_t total = 0;
-            for (const std::uint16_t m : masks)
-                total += static_cast<std::size_t>(__builtin_popcount(m));
             auto& out = found[b];
             resize_for_overwrite(out, total + kLeaf); // hit_indices may write a whole leaf
             std::size_t used = 0;
-            for (std::uint32_t i = own.first; i < own.last; ++i) {
-                const std::uint16_t* row = masks.data() + (i - own.first) * nc;
-                const std::size_t start = used;
-                for (std::size_t c = 0; c < nc; ++c)
-                    used += hit_indices(row[c], first[c], out.data() + used);
-                lists.offset[i + 1] = used - start;
+            for (std::uint32_t k = 0; k < count; ++k) {
+                const std::size_t listed =
+                    emit_row(masks.data() + k * nc, first.data(), nc, out.data() + used);
+                lists.offset[own.first + k + 1] = listed;
+                used += listed;
             }
             out.resize(total);
         }

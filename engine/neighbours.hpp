@@ -71,7 +71,7 @@ private:
     // a neighbour of one of its particles, and for each one mask per own
     // particle (kLeafSize of them: bit k for that leaf's particle k).
     struct LeafTiles {
-        UninitialisedVector<std::uint32_t> leaf;
+        UninitialisedVector<std::uint32_t> leaf, pairs; // pairs: set bits of the tile
         UninitialisedVector<std::uint16_t> rows;
     };
     Box<Dim> box_;
