@@ -688,7 +688,8 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
         for (std::size_t a = 0; a < leaves.size(); ++a)
             for (std::size_t t = 0; t < tiles_[a].leaf.size(); ++t)
                 if (const std::uint32_t c = tiles_[a].leaf[t]; c != a)
-                    lower_[fill[c]++] = std::uint64_t{a} << 32 | t;
+                    lower_[fill[c]++] = {tiles_[a].rows.data() + t * kLeaf, leaves[a].first,
+                                         tiles_[a].pairs[t]};
     }
     // Phase 2: each leaf's lists, from its earlier leaves' tiles transposed
     // and its own tiles' rows, in leaf order: sorted.
@@ -706,13 +707,11 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
             resize_for_overwrite(masks, nc * count);
             resize_for_overwrite(first, nc);
             std::size_t total = 0;
+            const LowerTile* lower = lower_.data() + lower_offset_[b];
             for (std::size_t c = 0; c < n_lower; ++c) {
-                const std::uint64_t entry = lower_[lower_offset_[b] + c];
-                const auto a = static_cast<std::uint32_t>(entry >> 32);
-                const auto t = static_cast<std::uint32_t>(entry);
-                transpose_masks(tiles_[a].rows.data() + t * kLeaf, masks.data() + c, nc, count);
-                first[c] = leaves[a].first;
-                total += tiles_[a].pairs[t];
+                transpose_masks(lower[c].rows, masks.data() + c, nc, count);
+                first[c] = lower[c].first;
+                total += lower[c].pairs;
             }
             for (std::size_t t = 0; t < mine.leaf.size(); ++t) {
                 for (std::uint32_t k = 0; k < count; ++k)

@@ -77,8 +77,14 @@ private:
     Box<Dim> box_;
     // Scratch kept between builds, one build at a time:
     mutable std::vector<LeafTiles> tiles_;
-    mutable std::vector<std::uint64_t> lower_offset_;  // per leaf: its range of lower_
-    mutable UninitialisedVector<std::uint64_t> lower_; // (earlier leaf << 32 | its tile)
+    // An earlier leaf's tile with a later leaf: its masks, its first particle
+    // and its number of pairs.
+    struct LowerTile {
+        const std::uint16_t* rows;
+        std::uint32_t first, pairs;
+    };
+    mutable std::vector<std::uint64_t> lower_offset_; // per leaf: its range of lower_
+    mutable UninitialisedVector<LowerTile> lower_;
     mutable std::vector<UninitialisedVector<std::uint32_t>> scratch_; // per leaf: its lists
     mutable std::vector<std::uint64_t> key_scratch_; // Morton keys of the positions
 };
