@@ -545,13 +545,16 @@ candidate_leaves(const ChunkLevels<Dim>& levels, const std::vector<BoxColumns<Di
     return walk.frontier;
 }
 
-// The boxes of `from` flagged, in order, into `to`: the kept entries'
-// positions first, then only those copied (a quarter or so).
+// The boxes [first, first + m) of `from` flagged (flag[0, m)), in order,
+// into `to`: the kept entries' positions first, then only those copied (a
+// quarter or so).
 template <int Dim>
-void keep_flagged(const BoxColumns<Dim>& from, const std::uint32_t* flag, BoxColumns<Dim>& to,
+void keep_flagged(const BoxColumns<Dim>& from, std::size_t first, std::size_t m,
+                  const std::uint32_t* flag, BoxColumns<Dim>& to,
                   UninitialisedVector<std::uint32_t>& kept_at) {
-    resize_for_overwrite(kept_at, from.size());
-    const std::size_t kept = physics::positions_where(flag, from.size(), 0, kept_at.data());
+    resize_for_overwrite(kept_at, m);
+    const std::size_t kept =
+        physics::positions_where(flag, m, static_cast<std::uint32_t>(first), kept_at.data());
     to.resize(kept);
     for (std::size_t c = 0; c < kept; ++c)
         to.set(c, from, kept_at[c]);
@@ -619,14 +622,17 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
             const std::size_t a1 = groups_are_leaves ? g + 1 : groups[g].last;
             for (std::size_t a = a0; a < a1; ++a) {
                 const ChunkNode<Dim>& own = leaves[a];
-                flag.resize(group_near.size());
+                // This leaf's tiles: its candidates from itself on (the
+                // group's are in index order, so a suffix of them).
+                const std::size_t from_a = static_cast<std::size_t>(
+                    std::lower_bound(group_near.leaf.begin(), group_near.leaf.end(), a) -
+                    group_near.leaf.begin());
+                const std::size_t m = group_near.size() - from_a;
+                flag.resize(m);
                 mark_within_reach<Dim>(group_near, own.centre, own.half, own.rmax, wrap,
-                                       flag.data());
-                keep_flagged<Dim>(group_near, flag.data(), near, kept_at);
-                // This leaf's tiles: the candidates from itself on (in index order).
-                const std::size_t later = static_cast<std::size_t>(
-                    std::lower_bound(near.leaf.begin(), near.leaf.end(), a) - near.leaf.begin());
-                const std::size_t nt = near.size() - later;
+                                       flag.data(), from_a, m);
+                keep_flagged<Dim>(group_near, from_a, m, flag.data(), near, kept_at);
+                const std::size_t nt = near.size();
                 LeafTiles& tiles = tiles_[a];
                 tiles.rows.assign(nt * kLeaf, 0);
                 pairs.assign(nt, 0);
@@ -643,13 +649,13 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                     for (int d = 0; d < Dim; ++d)
                         xi[d] = x[d][i];
                     const double ri = radius[i];
-                    mark_within_reach<Dim, true>(near, xi, {}, ri, wrap, flag.data(), later, nt);
+                    mark_within_reach<Dim, true>(near, xi, {}, ri, wrap, flag.data());
                     const std::size_t nh = leaves_met(position.data(), flag.data(), nt,
                                                       tagged.data(), met.data(), hit.data());
                     std::uint16_t* row = tiles.rows.data() + (i - own.first);
                     for (std::size_t c = 0; c < nh; ++c) {
                         const std::uint32_t t = hit[c] & ~kWrapBit;
-                        const ChunkNode<Dim>& leaf = leaves[near.leaf[later + t]];
+                        const ChunkNode<Dim>& leaf = leaves[near.leaf[t]];
                         const std::uint32_t bits = leaf_hits<Dim>(
                             xi, ri, i, leaf_span<Dim>(x, radius, leaf.first, leaf.last),
                             hit[c] & kWrapBit ? wrap : open);
@@ -663,7 +669,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                 std::size_t kept = 0;
                 for (std::size_t t = 0; t < nt; ++t) {
                     if (pairs[t] == 0) continue;
-                    tiles.leaf[kept] = near.leaf[later + t];
+                    tiles.leaf[kept] = near.leaf[t];
                     tiles.pairs[kept] = pairs[t];
                     std::copy_n(tiles.rows.data() + t * kLeaf, kLeaf,
                                 tiles.rows.data() + kept * kLeaf);
@@ -675,7 +681,7 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
             }
         }
     });
-    // The earlier leaves' tiles of each leaf: (leaf, tile) in leaf order.
+    // The earlier leaves' tiles of each leaf, earlier leaves in order.
     lower_offset_.assign(leaves.size() + 1, 0);
     for (std::size_t a = 0; a < leaves.size(); ++a)
         for (const std::uint32_t c : tiles_[a].leaf)
