@@ -32,6 +32,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -69,8 +70,9 @@ engine::Particles<3> stirred_lattice(const std::array<int, 3>& n, double mach, d
     return p;
 }
 
-engine::Scene<3> box_scene(bool mhd, double length_z) {
+engine::Scene<3> box_scene(bool mhd, double length_z, std::size_t block_size) {
     engine::Scene<3> scene;
+    scene.numerics.block_size = block_size;
     scene.box = {{0, 0, 0}, {1, 1, length_z}, {true, true, true}};
     scene.eos = engine::Adiabatic{5.0 / 3.0};
     if (mhd) {
@@ -86,6 +88,7 @@ struct Run {
     int threads; // requested; the arena's concurrency
     engine::Schedule schedule;
     bool weak;
+    std::size_t block_size; // particles per graph block; 0: the engine's choice
 };
 
 struct Result {
@@ -100,17 +103,24 @@ struct Result {
     // phases outside the graph (drift, neighbour rebuild).
     double graph_wall, outside_graph;
     engine::WorkSpan per_step;
+    // Wall us per particle per rebuild of each rebuild phase (sort, permute,
+    // tree, query, merge, halos, graph), over the timed steps' rebuilds.
+    std::array<double, 7> rebuild_phases;
     const char* schedule() const { return engine::schedule_name(run.schedule); }
     double bound_graph() const { return per_step.work / per_step.graph_span; }
     double bound_barrier() const { return per_step.work / per_step.barrier_span; }
 };
 
+constexpr std::array<const char*, 7> kRebuildPhases = {"sort",  "permute", "tree", "query",
+                                                       "merge", "halos",   "graph"};
+
 // Steps an initialised simulation; fills the per-step fields of `r`.
 void time_steps(engine::Simulation<3>& sim, int steps, Result& r) {
     sim.step(1.0); // warm up: first steps settle h and the lists
     const engine::StageTimers before = sim.timers();
-    const auto rebuilds0 = sim.stats().rebuilds;
-    const auto evals0 = sim.stats().density_evaluations;
+    const engine::StepStats stats0 = sim.stats();
+    const auto rebuilds0 = stats0.rebuilds;
+    const auto evals0 = stats0.density_evaluations;
     const auto t0 = std::chrono::steady_clock::now();
     for (int s = 0; s < steps; ++s)
         sim.step(1.0);
@@ -131,6 +141,14 @@ void time_steps(engine::Simulation<3>& sim, int steps, Result& r) {
     r.outside_graph = (after.total_phase_wall() - before.total_phase_wall()) / steps;
     const engine::WorkSpan ws = after.work_span() - before.work_span();
     r.per_step = {ws.work / steps, ws.graph_span / steps, ws.barrier_span / steps};
+    const engine::StepStats& st = sim.stats();
+    const double rebuilds = static_cast<double>(st.rebuilds - rebuilds0);
+    const double per_rebuild = rebuilds > 0 ? 1e6 / (n * rebuilds) : 0.0;
+    r.rebuild_phases = {
+        (st.sort - stats0.sort) * per_rebuild,   (st.permute - stats0.permute) * per_rebuild,
+        (st.tree - stats0.tree) * per_rebuild,   (st.query - stats0.query) * per_rebuild,
+        (st.merge - stats0.merge) * per_rebuild, (st.halos - stats0.halos) * per_rebuild,
+        (st.graph - stats0.graph) * per_rebuild};
 }
 
 Result measure(const Run& run, int steps) {
@@ -147,7 +165,7 @@ Result measure(const Run& run, int steps) {
         const bool mhd = run.case_name == "mhd";
         const int layers = run.weak ? run.threads : 1;
         engine::Simulation<3> sim(
-            box_scene(mhd, layers),
+            box_scene(mhd, layers, run.block_size),
             stirred_lattice({run.n, run.n, run.n * layers}, mhd ? 10.0 : 0.1, mhd ? 1.0 : 0.0));
         sim.set_schedule(run.schedule);
         sim.initialise();
@@ -219,7 +237,10 @@ std::string csv_text(const std::vector<Result>& results, const std::vector<std::
         out << "," << name;
     out << ",rebuilds_per_step,us_per_particle_rebuild,density_evals_per_particle"
         << ",mode,particles,graph_wall_s,outside_graph_s,work_s,graph_span_s,barrier_span_s"
-        << ",bound_graph,bound_barrier\n";
+        << ",bound_graph,bound_barrier";
+    for (const char* name : kRebuildPhases)
+        out << ",rebuild_" << name;
+    out << "\n";
     for (const auto& r : results) {
         // Wall time of one rebuild per particle (the neighbours phase over the rebuilds).
         const double rebuild =
@@ -231,8 +252,10 @@ std::string csv_text(const std::vector<Result>& results, const std::vector<std::
         out << "," << r.rebuilds_per_step << "," << rebuild << "," << r.density_evals << ","
             << (r.run.weak ? "weak" : "strong") << "," << r.particles << "," << r.graph_wall << ","
             << r.outside_graph << "," << r.per_step.work << "," << r.per_step.graph_span << ","
-            << r.per_step.barrier_span << "," << r.bound_graph() << "," << r.bound_barrier()
-            << "\n";
+            << r.per_step.barrier_span << "," << r.bound_graph() << "," << r.bound_barrier();
+        for (double v : r.rebuild_phases)
+            out << "," << v;
+        out << "\n";
     }
     return out.str();
 }
@@ -254,6 +277,23 @@ void print_stage_table(const std::vector<Result>& results,
     }
     std::printf("(wall us per particle per step: graph stages busy / threads, phases outside the\n"
                 " graph (drift, neighbours) measured; rebuild: us per particle per rebuild)\n");
+}
+
+void print_rebuild_table(const std::vector<Result>& results) {
+    std::printf("\n%-5s %-4s %-3s %-8s %9s", "case", "n", "thr", "schedule", "rebuild");
+    for (const char* name : kRebuildPhases)
+        std::printf(" %8s", name);
+    std::printf("\n");
+    for (const auto& r : results) {
+        if (r.rebuilds_per_step == 0) continue;
+        std::printf("%-5s %-4d %-3d %-8s %9.3f", r.run.case_name.c_str(), r.run.n, r.threads_seen,
+                    r.schedule(), stage_value(r, "neighbours") / r.rebuilds_per_step);
+        for (double v : r.rebuild_phases)
+            std::printf(" %8.3f", v);
+        std::printf("\n");
+    }
+    std::printf("(wall us per particle per rebuild, and its phases; the rest is the test of the\n"
+                " old lists and the column pointers' refresh)\n");
 }
 
 void print_span_table(const std::vector<Result>& results) {
@@ -306,6 +346,10 @@ int main(int argc, char** argv) {
                    "timed runs of each schedule, the order reversed every other round; the "
                    "fastest of each is reported")
         ->check(CLI::PositiveNumber);
+    std::size_t block_size = 0;
+    app.add_option("--block-size", block_size,
+                   "particles per block of the step graph (0: the engine's choice, N / 128 "
+                   "within 64-2048)");
     bool warm_up = true;
     app.add_flag("!--no-warm-up", warm_up,
                  "skip the untimed run that warms the process's memory before each case, size and "
@@ -317,13 +361,14 @@ int main(int argc, char** argv) {
         for (int n : sizes)
             for (int t : thread_counts(threads_spec)) {
                 // Untimed (see the file's header): else whichever schedule ran first was slower.
-                if (warm_up) measure({c, n, t, engine::Schedule::barrier, weak}, steps);
+                if (warm_up) measure({c, n, t, engine::Schedule::barrier, weak, block_size}, steps);
                 std::vector<std::optional<Result>> fastest(schedules.size());
                 for (int round = 0; round < rounds; ++round)
                     for (std::size_t k = 0; k < schedules.size(); ++k) {
                         const std::size_t s = round % 2 ? schedules.size() - 1 - k : k;
-                        Result r =
-                            measure({c, n, t, engine::schedule_named(schedules[s]), weak}, steps);
+                        Result r = measure(
+                            {c, n, t, engine::schedule_named(schedules[s]), weak, block_size},
+                            steps);
                         print_run(r);
                         if (!fastest[s] || r.us_step < fastest[s]->us_step) fastest[s] = r;
                     }
@@ -332,6 +377,7 @@ int main(int argc, char** argv) {
             }
     const auto columns = stage_columns(results);
     print_stage_table(results, columns);
+    print_rebuild_table(results);
     print_span_table(results);
     io::write_text_atomic(csv, csv_text(results, columns));
     std::printf("wrote %s\n", csv.c_str());
