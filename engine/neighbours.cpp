@@ -479,6 +479,14 @@ inline std::size_t emit_row(const std::uint16_t* masks, const std::uint32_t* fir
     return used;
 }
 
+// The pairs of one particle's row of masks.
+inline std::uint64_t row_pairs(const std::uint16_t* masks, std::size_t nc) {
+    std::uint64_t pairs = 0;
+    for (std::size_t c = 0; c < nc; ++c)
+        pairs += static_cast<std::uint64_t>(__builtin_popcount(masks[c]));
+    return pairs;
+}
+
 // Every level of the tree as box columns (leaf: the node's index).
 template <int Dim>
 std::vector<BoxColumns<Dim>> level_columns(const ChunkLevels<Dim>& levels) {
@@ -503,7 +511,8 @@ struct WalkScratch {
 template <int Dim>
 struct QueryScratch {
     WalkScratch walk;
-    UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at, position, first, pairs;
+    UninitialisedVector<std::uint32_t> flag, tagged, met, hit, kept_at, position, first, pairs,
+        tail;
     UninitialisedVector<std::uint16_t> masks;
     BoxColumns<Dim> group_near, near;
     static QueryScratch& of_this_thread() {
@@ -599,7 +608,6 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
     const auto& leaves = levels[0];
     const std::vector<BoxColumns<Dim>> cols = level_columns(levels);
     tiles_.resize(leaves.size()); // kept between builds: no fresh pages to fault in
-    scratch_.resize(leaves.size());
     // Phase 1: one tree walk per group of kFan leaves (the level above them),
     // then each leaf filters the group's candidates, and each particle its
     // leaf's: vector loops over columns instead of a branchy walk per leaf.
@@ -681,13 +689,29 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
             }
         }
     });
-    // The earlier leaves' tiles of each leaf, earlier leaves in order.
+    // The earlier leaves' tiles of each leaf, earlier leaves in order, and
+    // each leaf's first entry in the lists (the leaves cover the particles
+    // in order, so a leaf's lists are one run of the index).
     lower_offset_.assign(leaves.size() + 1, 0);
-    for (std::size_t a = 0; a < leaves.size(); ++a)
-        for (const std::uint32_t c : tiles_[a].leaf)
+    leaf_start_.assign(leaves.size() + 1, 0);
+    for (std::size_t a = 0; a < leaves.size(); ++a) {
+        if (leaves[a].first != (a ? leaves[a - 1].last : 0u))
+            throw std::logic_error("neighbour search: leaf " + std::to_string(a) +
+                                   " does not start where the one before it ends");
+        for (std::size_t t = 0; t < tiles_[a].leaf.size(); ++t) {
+            const std::uint32_t c = tiles_[a].leaf[t];
             if (c != a) ++lower_offset_[c + 1];
-    for (std::size_t b = 0; b < leaves.size(); ++b)
+            leaf_start_[a + 1] += tiles_[a].pairs[t];
+            if (c != a) leaf_start_[c + 1] += tiles_[a].pairs[t];
+        }
+    }
+    if (leaves.back().last != n)
+        throw std::logic_error("neighbour search: the leaves end at particle " +
+                               std::to_string(leaves.back().last) + " of " + std::to_string(n));
+    for (std::size_t b = 0; b < leaves.size(); ++b) {
         lower_offset_[b + 1] += lower_offset_[b];
+        leaf_start_[b + 1] += leaf_start_[b];
+    }
     resize_for_overwrite(lower_, lower_offset_.back());
     {
         std::vector<std::uint64_t> fill(lower_offset_.begin(), lower_offset_.end() - 1);
@@ -698,11 +722,15 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                                          tiles_[a].pairs[t]};
     }
     // Phase 2: each leaf's lists, from its earlier leaves' tiles transposed
-    // and its own tiles' rows, in leaf order: sorted.
-    auto& found = scratch_;
+    // and its own tiles' rows, in leaf order (so sorted), straight into the
+    // index. A row's expansion may write kLeaf slots past its end: into the
+    // leaf's later rows, rewritten after it, but the last rows' could reach
+    // the next leaf's, another thread's, so those go through a scratch row.
+    const std::uint64_t total_pairs = leaf_start_.back();
+    resize_for_overwrite(lists.index, total_pairs + kLeaf);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 8), [&](const auto& r) {
         auto& scratch = QueryScratch<Dim>::of_this_thread();
-        auto &masks = scratch.masks, &first = scratch.first;
+        auto &masks = scratch.masks, &first = scratch.first, &tail = scratch.tail;
         for (std::size_t b = r.begin(); b != r.end(); ++b) {
             const ChunkNode<Dim>& own = leaves[b];
             const std::size_t n_lower = lower_offset_[b + 1] - lower_offset_[b];
@@ -712,40 +740,38 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
             const std::uint32_t count = own.last - own.first;
             resize_for_overwrite(masks, nc * count);
             resize_for_overwrite(first, nc);
-            std::size_t total = 0;
             const LowerTile* lower = lower_.data() + lower_offset_[b];
             for (std::size_t c = 0; c < n_lower; ++c) {
                 transpose_masks(lower[c].rows, masks.data() + c, nc, count);
                 first[c] = lower[c].first;
-                total += lower[c].pairs;
             }
             for (std::size_t t = 0; t < mine.leaf.size(); ++t) {
                 for (std::uint32_t k = 0; k < count; ++k)
                     masks[k * nc + n_lower + t] = mine.rows[t * kLeaf + k];
                 first[n_lower + t] = leaves[mine.leaf[t]].first;
-                total += mine.pairs[t];
             }
-            auto& out = found[b];
-            resize_for_overwrite(out, total + kLeaf); // hit_indices may write a whole leaf
-            std::size_t used = 0;
-            for (std::uint32_t k = 0; k < count; ++k) {
-                const std::size_t listed =
-                    emit_row(masks.data() + k * nc, first.data(), nc, out.data() + used);
-                lists.offset[own.first + k + 1] = listed;
-                used += listed;
+            // The rows from `direct` on hold the leaf's last kLeaf entries or more.
+            std::uint32_t direct = count;
+            for (std::uint64_t at_end = 0; direct > 0 && at_end < kLeaf;)
+                at_end += row_pairs(masks.data() + --direct * nc, nc);
+            const std::uint64_t start = leaf_start_[b];
+            std::uint64_t at = start;
+            for (std::uint32_t k = 0; k < direct; ++k) {
+                at += emit_row(masks.data() + k * nc, first.data(), nc, lists.index.data() + at);
+                lists.offset[own.first + k + 1] = at;
             }
-            out.resize(total);
+            const std::uint64_t tail_start = at;
+            resize_for_overwrite(tail, leaf_start_[b + 1] - tail_start + kLeaf);
+            for (std::uint32_t k = direct; k < count; ++k) {
+                at += emit_row(masks.data() + k * nc, first.data(), nc,
+                               tail.data() + (at - tail_start));
+                lists.offset[own.first + k + 1] = at;
+            }
+            std::copy_n(tail.data(), at - tail_start, lists.index.data() + tail_start);
         }
     });
+    lists.index.resize(total_pairs);
     times.query = lap();
-    for (std::size_t i = 0; i < n; ++i)
-        lists.offset[i + 1] += lists.offset[i];
-    resize_for_overwrite(lists.index, lists.offset[n]);
-    tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t a) {
-        std::copy(found[a].begin(), found[a].end(),
-                  lists.index.begin() + static_cast<long>(lists.offset[leaves[a].first]));
-    });
-    times.merge = lap();
     if (profile) *profile = times;
 }
 

@@ -85,7 +85,7 @@ private:
     };
     mutable std::vector<std::uint64_t> lower_offset_; // per leaf: its range of lower_
     mutable UninitialisedVector<LowerTile> lower_;
-    mutable std::vector<UninitialisedVector<std::uint32_t>> scratch_; // per leaf: its lists
+    mutable std::vector<std::uint64_t> leaf_start_;  // per leaf: its lists' first entry
     mutable std::vector<std::uint64_t> key_scratch_; // Morton keys of the positions
 };
 
