@@ -8,6 +8,8 @@
 //   engine::resize_for_overwrite(index, total); // then fill in parallel
 #pragma once
 
+#include "engine/huge_page_allocator.hpp"
+
 #include <cstddef>
 #include <memory>
 #include <new>
@@ -17,7 +19,7 @@
 namespace engine {
 
 template <class T>
-struct DefaultInitAllocator : std::allocator<T> {
+struct DefaultInitAllocator : HugePageAllocator<T> {
     template <class U>
     struct rebind {
         using other = DefaultInitAllocator<U>;
