@@ -104,15 +104,15 @@ struct Result {
     double graph_wall, outside_graph;
     engine::WorkSpan per_step;
     // Wall us per particle per rebuild of each rebuild phase (sort, permute,
-    // tree, query, merge, halos, graph), over the timed steps' rebuilds.
-    std::array<double, 7> rebuild_phases;
+    // tree, query, halos, graph), over the timed steps' rebuilds.
+    std::array<double, 6> rebuild_phases;
     const char* schedule() const { return engine::schedule_name(run.schedule); }
     double bound_graph() const { return per_step.work / per_step.graph_span; }
     double bound_barrier() const { return per_step.work / per_step.barrier_span; }
 };
 
-constexpr std::array<const char*, 7> kRebuildPhases = {"sort",  "permute", "tree", "query",
-                                                       "merge", "halos",   "graph"};
+constexpr std::array<const char*, 6> kRebuildPhases = {"sort",  "permute", "tree",
+                                                       "query", "halos",   "graph"};
 
 // Steps an initialised simulation; fills the per-step fields of `r`.
 void time_steps(engine::Simulation<3>& sim, int steps, Result& r) {
@@ -147,8 +147,7 @@ void time_steps(engine::Simulation<3>& sim, int steps, Result& r) {
     r.rebuild_phases = {
         (st.sort - stats0.sort) * per_rebuild,   (st.permute - stats0.permute) * per_rebuild,
         (st.tree - stats0.tree) * per_rebuild,   (st.query - stats0.query) * per_rebuild,
-        (st.merge - stats0.merge) * per_rebuild, (st.halos - stats0.halos) * per_rebuild,
-        (st.graph - stats0.graph) * per_rebuild};
+        (st.halos - stats0.halos) * per_rebuild, (st.graph - stats0.graph) * per_rebuild};
 }
 
 Result measure(const Run& run, int steps) {
@@ -212,6 +211,11 @@ double stage_value(const Result& r, const std::string& name) {
     return 0.0;
 }
 
+// Wall us per particle of one rebuild: the neighbours phase over the rebuilds.
+double rebuild_us(const Result& r) {
+    return r.rebuilds_per_step > 0 ? stage_value(r, "neighbours") / r.rebuilds_per_step : 0.0;
+}
+
 // One column per stage any run has, in step order (0 where a case has no such stage).
 std::vector<std::string> stage_columns(const std::vector<Result>& results) {
     std::vector<std::string> columns = {"drift",   "neighbours",   "external",  "external reduce",
@@ -242,14 +246,11 @@ std::string csv_text(const std::vector<Result>& results, const std::vector<std::
         out << ",rebuild_" << name;
     out << "\n";
     for (const auto& r : results) {
-        // Wall time of one rebuild per particle (the neighbours phase over the rebuilds).
-        const double rebuild =
-            r.rebuilds_per_step > 0 ? stage_value(r, "neighbours") / r.rebuilds_per_step : 0.0;
         out << r.run.case_name << "," << r.run.n << "," << r.threads_seen << "," << r.schedule()
             << "," << r.us_step;
         for (const auto& name : columns)
             out << "," << stage_value(r, name);
-        out << "," << r.rebuilds_per_step << "," << rebuild << "," << r.density_evals << ","
+        out << "," << r.rebuilds_per_step << "," << rebuild_us(r) << "," << r.density_evals << ","
             << (r.run.weak ? "weak" : "strong") << "," << r.particles << "," << r.graph_wall << ","
             << r.outside_graph << "," << r.per_step.work << "," << r.per_step.graph_span << ","
             << r.per_step.barrier_span << "," << r.bound_graph() << "," << r.bound_barrier();
@@ -271,9 +272,7 @@ void print_stage_table(const std::vector<Result>& results,
                     r.schedule(), r.us_step);
         for (const auto& name : columns)
             std::printf(" %9.3f", stage_value(r, name));
-        std::printf(" %9.3f\n", r.rebuilds_per_step > 0
-                                    ? stage_value(r, "neighbours") / r.rebuilds_per_step
-                                    : 0.0);
+        std::printf(" %9.3f\n", rebuild_us(r));
     }
     std::printf("(wall us per particle per step: graph stages busy / threads, phases outside the\n"
                 " graph (drift, neighbours) measured; rebuild: us per particle per rebuild)\n");
@@ -287,7 +286,7 @@ void print_rebuild_table(const std::vector<Result>& results) {
     for (const auto& r : results) {
         if (r.rebuilds_per_step == 0) continue;
         std::printf("%-5s %-4d %-3d %-8s %9.3f", r.run.case_name.c_str(), r.run.n, r.threads_seen,
-                    r.schedule(), stage_value(r, "neighbours") / r.rebuilds_per_step);
+                    r.schedule(), rebuild_us(r));
         for (double v : r.rebuild_phases)
             std::printf(" %8.3f", v);
         std::printf("\n");

@@ -28,7 +28,7 @@ namespace engine {
 // timing table.
 struct RebuildProfile {
     double sort = 0, permute = 0, search = 0, halos = 0;
-    SearchProfile search_phases; // tree, query and merge inside `search`
+    SearchProfile search_phases; // tree and query inside `search`
     double total() const { return sort + permute + search + halos; }
 };
 

@@ -750,12 +750,15 @@ void NeighbourSearch<Dim>::build(const std::array<const double*, Dim>& x, const 
                     masks[k * nc + n_lower + t] = mine.rows[t * kLeaf + k];
                 first[n_lower + t] = leaves[mine.leaf[t]].first;
             }
-            // The rows from `direct` on hold the leaf's last kLeaf entries or more.
+            // The rows from `direct` on hold the leaf's last kLeaf entries (or
+            // all of them): their expansion goes through `tail`.
             std::uint32_t direct = count;
-            for (std::uint64_t at_end = 0; direct > 0 && at_end < kLeaf;)
-                at_end += row_pairs(masks.data() + --direct * nc, nc);
-            const std::uint64_t start = leaf_start_[b];
-            std::uint64_t at = start;
+            std::uint64_t in_tail = 0;
+            while (direct > 0 && in_tail < kLeaf) {
+                --direct;
+                in_tail += row_pairs(masks.data() + direct * nc, nc);
+            }
+            std::uint64_t at = leaf_start_[b];
             for (std::uint32_t k = 0; k < direct; ++k) {
                 at += emit_row(masks.data() + k * nc, first.data(), nc, lists.index.data() + at);
                 lists.offset[own.first + k + 1] = at;

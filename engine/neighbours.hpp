@@ -46,6 +46,8 @@ struct NeighbourLists {
 
 // Wall seconds of the phases of one search, and its number of leaves (more
 // than n / 16 when the store is sorted along the curve: cells, not runs).
+// merge: the KD-tree's symmetrisation; the chunk tree writes its lists in
+// place and has none.
 struct SearchProfile {
     double tree = 0, query = 0, merge = 0;
     std::size_t leaves = 0;

@@ -128,7 +128,6 @@ void Simulation<Dim>::rebuild_neighbours() {
     stats_.permute += prof.permute;
     stats_.tree += prof.search_phases.tree;
     stats_.query += prof.search_phases.query;
-    stats_.merge += prof.search_phases.merge;
     stats_.halos += prof.halos;
     // The graph depends only on the block halos, and a graph wired from wider
     // halos is still correct (extra edges only order more): a rebuild whose

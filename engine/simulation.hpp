@@ -38,7 +38,7 @@ struct StepStats {
     std::size_t reruns = 0;              // steps repeated because h outgrew the lists
     std::size_t bisections = 0;          // h solves where Newton-Raphson gave way to bisection
     // Wall seconds of the rebuild phases, summed over rebuilds.
-    double sort = 0, permute = 0, tree = 0, query = 0, merge = 0, halos = 0, graph = 0;
+    double sort = 0, permute = 0, tree = 0, query = 0, halos = 0, graph = 0;
 };
 
 template <int Dim>

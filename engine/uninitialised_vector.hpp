@@ -3,6 +3,8 @@
 // std::vector's resize() zero-fills on the calling thread; on these arrays,
 // hundreds of MB, that serial memset and its page faults cost more than the
 // parallel fill, and place every page on the first thread's memory node.
+// Blocks of 4 MiB or more come from huge-page-advised memory
+// (engine/huge_page_allocator.hpp).
 //
 //   engine::UninitialisedVector<std::uint32_t> index;
 //   engine::resize_for_overwrite(index, total); // then fill in parallel

@@ -706,9 +706,9 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     summary["graph_builds"] = sim.stats().graph_builds;
     {
         const auto& st = sim.stats();
-        summary["neighbour_rebuild_phases_seconds"] = {
-            {"sort", st.sort},   {"permute", st.permute}, {"tree", st.tree},  {"query", st.query},
-            {"merge", st.merge}, {"halos", st.halos},     {"graph", st.graph}};
+        summary["neighbour_rebuild_phases_seconds"] = {{"sort", st.sort},   {"permute", st.permute},
+                                                       {"tree", st.tree},   {"query", st.query},
+                                                       {"halos", st.halos}, {"graph", st.graph}};
     }
     summary["density_evaluations_per_particle_step"] =
         static_cast<double>(sim.stats().density_evaluations) /

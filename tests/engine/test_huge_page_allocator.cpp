@@ -9,8 +9,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <fstream>
 #include <numeric>
 #include <set>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace {
@@ -21,6 +24,25 @@ std::uintptr_t address(const void* p) {
     return reinterpret_cast<std::uintptr_t>(p);
 }
 
+// The VmFlags line of the mapping holding p in /proc/self/smaps ("hg":
+// advised MADV_HUGEPAGE); empty where there is no such file (not Linux).
+std::string vm_flags_of(const void* p) {
+    std::ifstream smaps("/proc/self/smaps");
+    std::string line;
+    bool inside = false;
+    while (std::getline(smaps, line)) {
+        std::uintptr_t lo = 0, hi = 0;
+        char dash = 0;
+        std::istringstream head(line);
+        if (head >> std::hex >> lo >> dash >> hi && dash == '-') {
+            inside = lo <= address(p) && address(p) < hi;
+            continue;
+        }
+        if (inside && line.rfind("VmFlags:", 0) == 0) return line;
+    }
+    return "";
+}
+
 TEST(HugePageAllocator, LargeBlocksEachStartAtTheirOwnOffsetIntoA2MiBPage) {
     const std::size_t n = engine::kHugePageThreshold / sizeof(std::uint32_t) + 1000;
     std::vector<std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>>> blocks;
@@ -28,7 +50,8 @@ TEST(HugePageAllocator, LargeBlocksEachStartAtTheirOwnOffsetIntoA2MiBPage) {
     for (int k = 0; k < 8; ++k) {
         blocks.emplace_back(n);
         const std::uintptr_t offset = address(blocks.back().data()) % engine::kHugePage;
-        EXPECT_EQ(offset % 64, 0u) << "block " << k << " is not cache-line aligned";
+        EXPECT_EQ(offset % engine::kColourStep, 0u) << "block " << k << " starts off its colour";
+        EXPECT_LT(offset, engine::kColours * engine::kColourStep);
         offsets.insert(offset);
     }
     EXPECT_EQ(offsets.size(), blocks.size()); // one colour each
@@ -37,6 +60,16 @@ TEST(HugePageAllocator, LargeBlocksEachStartAtTheirOwnOffsetIntoA2MiBPage) {
         EXPECT_EQ(b.front(), 0u);
         EXPECT_EQ(b.back(), n - 1);
     }
+}
+
+TEST(HugePageAllocator, LargeBlocksAreAdvisedAsHugePages) {
+    std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> big(engine::kHugePageThreshold /
+                                                                     sizeof(std::uint32_t));
+    const std::string flags = vm_flags_of(big.data());
+    if (flags.empty()) GTEST_SKIP() << "no /proc/self/smaps to read the advice from";
+    EXPECT_NE(flags.find(" hg"), std::string::npos) << flags;
+    std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> small(1000);
+    EXPECT_EQ(vm_flags_of(small.data()).find(" hg"), std::string::npos); // ordinary memory
 }
 
 TEST(HugePageAllocator, SmallBlocksAreOrdinaryAndAllSizesRoundTrip) {
