@@ -25,7 +25,7 @@ struct EngineState {
     std::uint64_t steps = 0;
     std::uint64_t rebuilds = 0, density_evaluations = 0, reruns = 0, bisections = 0;
     int velocity_components = 0;
-    std::vector<std::int64_t> ids;
+    std::vector<std::uint64_t> ids;
     Named columns;             // "<field>.<component>", e.g. "velocity.1"
     Named neighbour_reference; // "x_build.<d>" and "search_radius"
     Named effects;             // "<effect>.<state>"

@@ -55,6 +55,8 @@ NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box
                         xn -= L;
                     else if (xn < box.lo[d])
                         xn += L;
+                    // lo - 1e-17 + L rounds to hi: the box is [lo, hi).
+                    if (xn >= box.hi[d]) xn = box.lo[d];
                 }
                 x[i] = xn;
             }

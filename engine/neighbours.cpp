@@ -53,16 +53,27 @@ using Tree =
     nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, SoaCloud<Dim>>,
                                         SoaCloud<Dim>, Dim, std::uint32_t>;
 
+} // namespace
+
+SupportExceedsBox::SupportExceedsBox(int axis_, double length_, double radius_)
+    : std::invalid_argument("periodic box length " + std::to_string(length_) + " along axis " +
+                            std::to_string(axis_) +
+                            " is not larger than twice the neighbour search radius " +
+                            std::to_string(radius_) + ": use more particles"),
+      axis(axis_), length(length_), radius(radius_) {}
+
 template <int Dim>
 void check_box(const Box<Dim>& box, const double* radius, std::size_t n) {
     const double rmax = n ? *std::max_element(radius, radius + n) : 0.0;
     for (int d = 0; d < Dim; ++d)
         if (box.periodic[d] && box.length(d) <= 2.0 * rmax)
-            throw std::runtime_error("periodic box length " + std::to_string(box.length(d)) +
-                                     " along axis " + std::to_string(d) +
-                                     " is not larger than twice the neighbour search radius " +
-                                     std::to_string(rmax) + ": use more particles");
+            throw SupportExceedsBox(d, box.length(d), rmax);
 }
+template void check_box<1>(const Box<1>&, const double*, std::size_t);
+template void check_box<2>(const Box<2>&, const double*, std::size_t);
+template void check_box<3>(const Box<3>&, const double*, std::size_t);
+
+namespace {
 
 // Merges the directed lists (b within r_s,a of a) with their transpose so that
 // every list holds b if either particle's sphere contains the other.

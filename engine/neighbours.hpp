@@ -17,9 +17,20 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace engine {
+
+// A periodic box not longer than twice a particle's neighbour search radius
+// (its kernel support at least): the initial conditions are too coarse for
+// the smoothing length asked for. Bad input, not a numerical failure.
+struct SupportExceedsBox : std::invalid_argument {
+    SupportExceedsBox(int axis, double length, double radius);
+    int axis;
+    double length, radius;
+};
 
 template <int Dim>
 struct Box {
@@ -33,6 +44,10 @@ struct Box {
         return p;
     }
 };
+
+// Throws SupportExceedsBox unless every periodic length exceeds 2 max(radius).
+template <int Dim>
+void check_box(const Box<Dim>& box, const double* radius, std::size_t n);
 
 struct NeighbourLists {
     std::vector<std::uint64_t> offset;        // size n + 1

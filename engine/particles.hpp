@@ -18,6 +18,9 @@
 
 namespace engine {
 
+// Particle ids are unsigned 64-bit labels, as SWIFT writes ParticleIDs.
+using ParticleId = std::uint64_t;
+
 template <int Dim>
 class Particles {
 public:
@@ -28,7 +31,7 @@ public:
         n_ = n;
         ids_.assign(n, 0);
         for (std::size_t i = 0; i < n; ++i)
-            ids_[i] = static_cast<std::int64_t>(i);
+            ids_[i] = i;
         fields.for_each([&](Field f) { allocate(f); });
     }
     void allocate(Field f) {
@@ -78,8 +81,8 @@ public:
     }
     // nullptr when the field is not allocated (optional inputs of a stage).
     const double* col_or_null(Field f, int c = 0) const { return has(f) ? col(f, c) : nullptr; }
-    std::vector<std::int64_t>& ids() { return ids_; }
-    const std::vector<std::int64_t>& ids() const { return ids_; }
+    std::vector<ParticleId>& ids() { return ids_; }
+    const std::vector<ParticleId>& ids() const { return ids_; }
 
     // Reorders every allocated column: new particle i is old particle order[i].
     // The scratch column is kept, so repeated sorts fault in no fresh pages.
@@ -94,7 +97,7 @@ public:
                 });
                 c.swap(tmp);
             }
-        std::vector<std::int64_t> idtmp(n_);
+        std::vector<ParticleId> idtmp(n_);
         for (std::size_t i = 0; i < n_; ++i)
             idtmp[i] = ids_[order[i]];
         ids_.swap(idtmp);
@@ -113,7 +116,7 @@ private:
     std::size_t n_ = 0;
     int velocity_components_ = Dim;
     FieldSet allocated_;
-    std::vector<std::int64_t> ids_;
+    std::vector<ParticleId> ids_;
     std::array<std::vector<std::vector<double>>, static_cast<std::size_t>(Field::count)> columns_;
     std::vector<double> permute_scratch_;
 };

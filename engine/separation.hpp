@@ -18,7 +18,8 @@ struct ClosestPair {
     // min over interacting pairs of r_ab / s_ab, with the local spacing
     // s_ab = (s_a + s_b) / 2 and s = h / hfact = (m / rho)^(1/d).
     double ratio = std::numeric_limits<double>::infinity();
-    std::int64_t id_a = -1, id_b = -1; // id_a < id_b; -1 when no pair interacts
+    std::uint64_t id_a = 0, id_b = 0; // id_a < id_b when found()
+    bool found() const { return ratio < std::numeric_limits<double>::infinity(); }
 };
 
 // Over the interaction lists of the last step (the same positions and h the

@@ -210,6 +210,16 @@ void Simulation<Dim>::run_graph() {
 }
 
 template <int Dim>
+void Simulation<Dim>::check_support_fits_box() const {
+    const double* h = p_.col(Field::smoothing_length);
+    std::vector<double> support(h, h + p_.size());
+    const double radius = physics::kernel_radius(scene_.numerics.kernel);
+    for (double& s : support)
+        s *= radius;
+    check_box(scene_.box, support.data(), support.size());
+}
+
+template <int Dim>
 void Simulation<Dim>::initialise() {
     dt_ = 0;
     rebuild_neighbours();

@@ -54,6 +54,10 @@ public:
 
     // Neighbours, density and forces at t = 0, and the first timestep.
     void initialise();
+    // Throws SupportExceedsBox when a particle's kernel support, at its
+    // present h, does not fit twice into the periodic box (checked again by
+    // every neighbour search); cheap, so a caller can refuse bad input first.
+    void check_support_fits_box() const;
     // One step of min(dt_cfl, dt_max); returns the dt taken.
     double step(double dt_max);
 

@@ -1,5 +1,7 @@
 #include "io/atomic_file.hpp"
 
+#include "io/output_folder.hpp"
+
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -71,6 +73,7 @@ std::string temporary_path_for(const std::string& path) {
 }
 
 void commit_file(const std::string& tmp, const std::string& path) {
+    claim_output(path);
     Descriptor fd(::open(tmp.c_str(), O_RDONLY | O_CLOEXEC));
     if (fd.get() < 0) fail(path, "cannot open " + tmp + " for fsync", errno);
     sync_fd(fd.get(), path, tmp);
@@ -78,6 +81,7 @@ void commit_file(const std::string& tmp, const std::string& path) {
 }
 
 void write_bytes_atomic(const std::string& path, const void* data, std::size_t size) {
+    claim_output(path); // listed in the run's manifest before it exists
     const std::string tmp = temporary_path_for(path);
     try {
         Descriptor fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666));

@@ -4,7 +4,8 @@
 //
 // Every failure (disk full, file too large, permission denied, missing
 // folder) throws io::WriteError naming the final path and the system's
-// reason, and leaves no temporary file behind.
+// reason, and leaves no temporary file behind. A file written into the run's
+// output folder is listed in its manifest first (io/output_folder.hpp).
 #pragma once
 
 #include <cstddef>

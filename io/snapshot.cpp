@@ -5,6 +5,8 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -23,15 +25,51 @@ const Dataset* Group::find(const std::string& dataset) const {
     return nullptr;
 }
 
-void SnapshotData::add(std::string name, int columns, std::vector<double> values) {
-    datasets.push_back(Dataset{std::move(name), columns, std::move(values), {}});
+void SnapshotData::add(std::string name, int columns, std::vector<double> values,
+                       std::optional<Units> units) {
+    datasets.emplace_back(std::move(name), columns, std::move(values), std::vector<std::int64_t>{},
+                          std::move(units));
 }
 
 void SnapshotData::add_ids(std::string name, std::vector<std::int64_t> ids) {
-    datasets.push_back(Dataset{std::move(name), 1, {}, std::move(ids)});
+    datasets.emplace_back(std::move(name), 1, std::vector<double>{}, std::move(ids));
 }
 
+Dataset Dataset::unsigned_integers(std::string name, const std::vector<std::uint64_t>& values) {
+    Dataset d(std::move(name), 1, {}, std::vector<std::int64_t>(values.size()));
+    d.unsigned_ids = true;
+    if (!values.empty()) // bit patterns: written back as uint64, exactly
+        std::memcpy(d.ids.data(), values.data(), values.size() * sizeof(std::uint64_t));
+    return d;
+}
+
+std::vector<std::uint64_t> Dataset::as_unsigned() const {
+    std::vector<std::uint64_t> out(ids.size());
+    if (!ids.empty()) std::memcpy(out.data(), ids.data(), ids.size() * sizeof(std::uint64_t));
+    return out;
+}
+
+void SnapshotData::add_particle_ids(std::string name, const std::vector<std::uint64_t>& ids) {
+    Dataset d = Dataset::unsigned_integers(std::move(name), ids);
+    d.units = Units{.description = "Unique IDs of the particles"};
+    datasets.push_back(std::move(d));
+}
+
+CorruptFile::CorruptFile(const std::string& path, std::string object_name,
+                         const std::string& reason)
+    : std::runtime_error(path + ": " + object_name + " fails its checksum: the file is corrupt (" +
+                         reason + ")"),
+      object(std::move(object_name)),
+      problem(object + " fails its checksum: the file is corrupt (" + reason + ")") {}
+
 namespace {
+
+// HDF5 1.10 cannot shut down cleanly once it has read corrupt metadata: its
+// exit handler prints "infinite loop closing library" after a refused
+// restart. Nothing of ours needs that handler (files are built in memory and
+// written with POSIX calls, readers close what they open), so it is never
+// registered; this runs before main, ahead of any HDF5 call.
+[[maybe_unused]] const bool hdf5_without_exit_handler = H5dont_atexit() >= 0;
 
 // ---- HDF5 plumbing -------------------------------------------------------
 
@@ -82,6 +120,8 @@ public:
     }
     Handle(const Handle&) = delete;
     Handle& operator=(const Handle&) = delete;
+    Handle(Handle&& other) noexcept
+        : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
 
     hid_t get() const { return id_; }
 
@@ -114,12 +154,36 @@ struct Hdf5Type<std::int64_t> {
     static hid_t file() { return H5T_STD_I64LE; }
     static hid_t memory() { return H5T_NATIVE_INT64; }
 };
+template <>
+struct Hdf5Type<std::uint64_t> {
+    static hid_t file() { return H5T_STD_U64LE; }
+    static hid_t memory() { return H5T_NATIVE_UINT64; }
+};
+template <>
+struct Hdf5Type<float> {
+    static hid_t file() { return H5T_IEEE_F32LE; }
+    static hid_t memory() { return H5T_NATIVE_FLOAT; }
+};
 
 // ---- writing ---------------------------------------------------------------
 
+// Links and attributes stay in their object's header, whose checksum HDF5
+// verifies on every read. Past 8 of either, HDF5 would move them to "dense"
+// storage, a fractal heap whose blocks carry no checksum by default: a
+// flipped byte there is read as a wrong name or value, or crashes HDF5 1.10.
+constexpr unsigned max_compact = 65535; // HDF5's limit for both
+
+void keep_compact(hid_t object_creation_list, bool is_group, const std::string& what) {
+    check(H5Pset_attr_phase_change(object_creation_list, max_compact, max_compact), what);
+    if (is_group)
+        check(H5Pset_link_phase_change(object_creation_list, max_compact, max_compact), what);
+}
+
 Handle make_group(hid_t parent, const char* name) {
-    return Handle(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                  std::string("cannot create group ") + name);
+    const std::string what = std::string("cannot create group ") + name;
+    Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, what);
+    keep_compact(gcpl.get(), true, what);
+    return Handle(H5Gcreate2(parent, name, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose, what);
 }
 
 // Numbers are n-element arrays, as SWIFT writes them (yt indexes several).
@@ -168,7 +232,14 @@ void write_header(hid_t file, const SnapshotData& data, std::int64_t n) {
     write_attribute(g, "NumPart_Total", counts);
     write_attribute(g, "NumPart_Total_HighWord", std::array<std::int64_t, 7>{});
     write_attribute(g, "MassTable", std::array<double, 7>{});
+    write_attribute(g, "InitialMassTable", std::array<double, 7>{});
+    write_attribute(g, "Flag_Entropy_ICs", std::array<int, 7>{});
+    write_attribute(g, "CanHaveTypes", std::array<int, 7>{1, 0, 0, 0, 0, 0, 0});
+    write_scalar_attribute(g, "NumPartTypes", 7);
     write_scalar_attribute(g, "NumFilesPerSnapshot", 1);
+    write_scalar_attribute(g, "ThisFile", 0);
+    write_scalar_attribute(g, "Virtual", 0);
+    write_string_attribute(g, "OutputType", "FullVolume");
     write_scalar_attribute(g, "Redshift", 0.0);
     write_scalar_attribute(g, "Scale-factor", 1.0);
 }
@@ -184,8 +255,9 @@ void write_string_group(hid_t file, const char* name,
 // of 1 cgs unit each.
 void write_metadata(hid_t file, const SnapshotData& data) {
     write_string_group(file, "Code", {{"Code", "spmhd"}, {"Version", data.code_version}});
-    {
-        Handle units = make_group(file, "Units");
+    // Exactly SWIFT's five attributes (swiftsimio refuses any other in Units).
+    for (const char* group : {"Units", "InternalCodeUnits"}) {
+        Handle units = make_group(file, group);
         for (const char* name :
              {"Unit mass in cgs (U_M)", "Unit length in cgs (U_L)", "Unit time in cgs (U_t)",
               "Unit current in cgs (U_I)", "Unit temperature in cgs (U_T)"})
@@ -208,20 +280,83 @@ void write_metadata(hid_t file, const SnapshotData& data) {
                            periodic ? 1 : 0);
 }
 
-void write_dataset(hid_t group, const Dataset& dataset, hsize_t rows) {
-    const std::string what = "cannot write dataset PartType0/" + dataset.name;
+// Chunked (chunks of at most 64 MiB, the whole dataset when smaller) with
+// the Fletcher-32 filter, which HDF5 checks on every read. An empty dataset
+// has no chunks and nothing to check.
+Handle checksummed_layout(int rank, const hsize_t* dims, std::size_t row_bytes,
+                          const std::string& what) {
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, what);
+    keep_compact(dcpl.get(), false, what);
+    if (dims[0] == 0) return dcpl;
+    constexpr std::size_t max_chunk_bytes = std::size_t{64} << 20;
+    std::array<hsize_t, 2> chunk{
+        std::min<hsize_t>(dims[0], std::max<std::size_t>(1, max_chunk_bytes / row_bytes)),
+        rank == 2 ? dims[1] : 1};
+    check(H5Pset_chunk(dcpl.get(), rank, chunk.data()), what);
+    check(H5Pset_fletcher32(dcpl.get()), what);
+    return dcpl;
+}
+
+// "U_L U_t^-1  [ cm s^-1 ]", as SWIFT spells a dataset's cgs expression.
+std::string cgs_expression(const Units& u) {
+    const std::array<std::pair<double, const char*>, 5> base{
+        {{u.mass, "M"}, {u.length, "L"}, {u.time, "t"}, {u.current, "I"}, {u.temperature, "T"}}};
+    const std::array<const char*, 5> cgs{"g", "cm", "s", "A", "K"};
+    std::string code, units;
+    for (std::size_t k = 0; k < base.size(); ++k) {
+        const double e = base[k].first;
+        if (e == 0) continue;
+        char power[32] = "";
+        if (e != 1) std::snprintf(power, sizeof power, "^%g", e);
+        code += std::string(code.empty() ? "" : " ") + "U_" + base[k].second + power;
+        units += std::string(units.empty() ? "" : " ") + cgs[k] + power;
+    }
+    return code.empty() ? "[ - ] " : code + "  [ " + units + " ]";
+}
+
+// SWIFT's per-dataset unit attributes (swiftsimio builds a field's units from
+// the five exponents); a and h exponents are 0: the values are physical.
+void write_units(hid_t set, const Units& u) {
+    const std::pair<const char*, double> exponents[] = {
+        {"U_M exponent", u.mass},    {"U_L exponent", u.length},      {"U_t exponent", u.time},
+        {"U_I exponent", u.current}, {"U_T exponent", u.temperature}, {"a-scale exponent", 0.0},
+        {"h-scale exponent", 0.0}};
+    for (const auto& [name, value] : exponents)
+        write_scalar_attribute(set, name, static_cast<float>(value));
+    write_scalar_attribute(set, "Conversion factor to CGS (not including cosmological corrections)",
+                           1.0);
+    write_scalar_attribute(set,
+                           "Conversion factor to physical CGS (including cosmological "
+                           "corrections)",
+                           1.0);
+    write_scalar_attribute(set, "Value stored as physical", 1);
+    write_scalar_attribute(set, "Property can be converted to comoving", 0);
+    write_string_attribute(set, "Expression for physical CGS units", cgs_expression(u));
+    write_string_attribute(set, "Lossy compression filter", "None");
+    write_string_attribute(set, "Description", u.description);
+}
+
+void write_dataset(hid_t group, const std::string& group_name, const Dataset& dataset,
+                   hsize_t rows) {
+    const std::string what = "cannot write dataset " + group_name + "/" + dataset.name;
     const bool integer = dataset.is_integer();
     const std::array<hsize_t, 2> dims{rows, static_cast<hsize_t>(dataset.columns)};
     const int rank = dataset.columns == 1 ? 1 : 2;
     Handle space(H5Screate_simple(rank, dims.data(), nullptr), H5Sclose, what);
-    const hid_t file_type = integer ? Hdf5Type<std::int64_t>::file() : Hdf5Type<double>::file();
+    const hid_t file_type = !integer               ? Hdf5Type<double>::file()
+                            : dataset.unsigned_ids ? Hdf5Type<std::uint64_t>::file()
+                                                   : Hdf5Type<std::int64_t>::file();
+    Handle dcpl = checksummed_layout(rank, dims.data(), 8 * dims[1], what);
     Handle set(H5Dcreate2(group, dataset.name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                          H5P_DEFAULT, H5P_DEFAULT),
+                          dcpl.get(), H5P_DEFAULT),
                H5Dclose, what);
+    if (dataset.units) write_units(set.get(), *dataset.units);
     if (rows == 0) return; // nothing to write, and data() may be null
     if (integer)
-        check(H5Dwrite(set.get(), Hdf5Type<std::int64_t>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                       dataset.ids.data()),
+        check(H5Dwrite(set.get(),
+                       dataset.unsigned_ids ? Hdf5Type<std::uint64_t>::memory()
+                                            : Hdf5Type<std::int64_t>::memory(),
+                       H5S_ALL, H5S_ALL, H5P_DEFAULT, dataset.ids.data()),
               what);
     else
         check(H5Dwrite(set.get(), Hdf5Type<double>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
@@ -257,16 +392,19 @@ const Dataset* find_dataset(const SnapshotData& data, const std::string& name) {
 void write_support_radii(hid_t group, const SnapshotData& data, hsize_t rows) {
     const Dataset* h = find_dataset(data, "SmoothingLengths");
     if (h == nullptr || has_dataset(data, "SmoothingLength")) return;
-    Dataset support{"SmoothingLength", 1, h->values, {}};
+    Dataset support("SmoothingLength", 1, h->values, {}, h->units);
+    if (support.units)
+        support.units->description = "Kernel support radii H = Kernel gamma x SmoothingLengths "
+                                     "(the name and convention yt reads)";
     for (double& x : support.values)
         x *= data.kernel_gamma;
-    write_dataset(group, support, rows);
+    write_dataset(group, "PartType0", support, rows);
 }
 
 void write_particles(hid_t file, const SnapshotData& data, hsize_t rows) {
     Handle group = make_group(file, "PartType0");
     for (const Dataset& dataset : data.datasets)
-        write_dataset(group.get(), dataset, rows);
+        write_dataset(group.get(), "PartType0", dataset, rows);
     link_singular_names(group.get(), data);
     write_support_radii(group.get(), data, rows);
 }
@@ -277,8 +415,12 @@ void write_text_dataset(hid_t group, const std::string& name, const std::string&
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose, what);
     check(H5Tset_size(type.get(), bytes.size()), what);
     check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), what);
-    Handle space(H5Screate(H5S_SCALAR), H5Sclose, what);
-    Handle set(H5Dcreate2(group, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+    // One element, not a scalar dataspace: a scalar cannot be chunked, so it
+    // could not carry a checksum.
+    const hsize_t one = 1;
+    Handle space(H5Screate_simple(1, &one, nullptr), H5Sclose, what);
+    Handle dcpl = checksummed_layout(1, &one, bytes.size(), what);
+    Handle set(H5Dcreate2(group, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(),
                           H5P_DEFAULT),
                H5Dclose, what);
     check(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()), what);
@@ -289,11 +431,27 @@ void write_groups(hid_t file, const SnapshotData& data) {
         Handle group = make_group(file, g.name.c_str());
         for (const Dataset& d : g.datasets) {
             const std::size_t size = d.is_integer() ? d.ids.size() : d.values.size();
-            write_dataset(group.get(), d, size / static_cast<std::size_t>(std::max(d.columns, 1)));
+            write_dataset(group.get(), g.name, d,
+                          size / static_cast<std::size_t>(std::max(d.columns, 1)));
         }
         for (const auto& [name, text] : g.texts)
             write_text_dataset(group.get(), name, text);
     }
+}
+
+// Before HDF5 2.0, H5Fget_file_image clears the superblock's "open for
+// writing" flags in the image without updating the superblock's checksum
+// (HDF5 issue 1915), so the image of a version 2 or 3 superblock would not
+// open. Recomputing it is a no-op where HDF5 already got it right.
+void repair_superblock_checksum(std::vector<unsigned char>& image) {
+    constexpr std::size_t signature = 8;
+    if (image.size() < signature + 4 || image[signature] < 2) return; // v0/v1: no checksum
+    const std::size_t offsets = image[signature + 1];
+    const std::size_t covered = signature + 4 + 4 * offsets; // fixed fields and four addresses
+    if (image.size() < covered + 4) return;
+    const std::uint32_t sum = hdf5_metadata_checksum(image.data(), covered);
+    for (int k = 0; k < 4; ++k)
+        image[covered + static_cast<std::size_t>(k)] = static_cast<unsigned char>(sum >> (8 * k));
 }
 
 // The bytes of the whole file, built by HDF5's core driver without a backing
@@ -315,7 +473,13 @@ std::vector<unsigned char> file_image(const std::string& name, const SnapshotDat
     check(H5Pset_fapl_core(fapl.get(), increment, false), "cannot select the core driver");
     // Closing the file closes whatever is still open in it.
     check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "cannot set the close degree");
-    Handle file(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+    // The 1.10 format: checksums on the superblock, object headers (and so
+    // every attribute) and chunk indexes, not only on the data.
+    check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110),
+          "cannot select the HDF5 1.10 file format");
+    Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "cannot create a file creation list");
+    keep_compact(fcpl.get(), true, "cannot keep the root group compact");
+    Handle file(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
                 "cannot create file");
     const std::size_t n = data.particle_count();
     write_header(file.get(), data, static_cast<std::int64_t>(n));
@@ -329,6 +493,7 @@ std::vector<unsigned char> file_image(const std::string& name, const SnapshotDat
     if (H5Fget_file_image(file.get(), image.data(), image.size()) != size)
         hdf5_fail("cannot copy the file image");
     file.close("cannot close the in-memory file");
+    repair_superblock_checksum(image);
     return image;
 }
 
@@ -396,6 +561,35 @@ std::vector<T> read_particle_field(const std::string& path, const std::string& n
     return values;
 }
 
+// Particle ids: unsigned types read as uint64; signed ones as int64, refusing
+// negative ids (SWIFT's are unsigned, and the engine keeps them as uint64).
+std::vector<std::uint64_t> read_particle_ids(const std::string& path, const std::string& name) {
+    QuietErrors quiet;
+    Handle file = open_for_reading(path);
+    Handle set(H5Dopen2(file.get(), ("PartType0/" + name).c_str(), H5P_DEFAULT), H5Dclose,
+               "cannot open dataset");
+    Handle type(H5Dget_type(set.get()), H5Tclose, "cannot get type");
+    if (H5Tget_class(type.get()) != H5T_INTEGER) throw std::runtime_error("not an integer dataset");
+    const bool is_unsigned = H5Tget_sign(type.get()) == H5T_SGN_NONE;
+    std::vector<std::uint64_t> ids(element_count(H5Dget_space(set.get()), "cannot get size"));
+    if (ids.empty()) return ids;
+    if (is_unsigned) {
+        check(H5Dread(set.get(), H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, ids.data()),
+              "cannot read");
+        return ids;
+    }
+    std::vector<std::int64_t> signed_ids(ids.size());
+    check(H5Dread(set.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, signed_ids.data()),
+          "cannot read");
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+        if (signed_ids[k] < 0)
+            throw std::runtime_error("particle " + std::to_string(k) + " has the negative id " +
+                                     std::to_string(signed_ids[k]) + " (ids are unsigned)");
+        ids[k] = static_cast<std::uint64_t>(signed_ids[k]);
+    }
+    return ids;
+}
+
 template <typename T>
 std::vector<T> read_field_or_throw(const char* caller, const std::string& path,
                                    const std::string& name, bool integer_only) {
@@ -461,9 +655,12 @@ Group read_whole_group(const std::string& path, const std::string& name) {
             rank == 0 ? 1 : static_cast<std::size_t>(dims[0]) * (rank == 2 ? dims[1] : 1);
         if (cls == H5T_INTEGER) {
             d.ids.resize(count);
+            d.unsigned_ids = H5Tget_sign(type.get()) == H5T_SGN_NONE;
             if (count)
-                check(H5Dread(set.get(), Hdf5Type<std::int64_t>::memory(), H5S_ALL, H5S_ALL,
-                              H5P_DEFAULT, d.ids.data()),
+                check(H5Dread(set.get(),
+                              d.unsigned_ids ? Hdf5Type<std::uint64_t>::memory()
+                                             : Hdf5Type<std::int64_t>::memory(),
+                              H5S_ALL, H5S_ALL, H5P_DEFAULT, d.ids.data()),
                       "cannot read " + what);
         } else if (cls == H5T_FLOAT) {
             d.values.resize(count);
@@ -531,7 +728,118 @@ attribute_values(const std::string& path, const std::string& object, const std::
     return values;
 }
 
+// ---- verifying checksums ------------------------------------------------------
+
+// The innermost HDF5 message of a failure, for the corruption report.
+std::string hdf5_reason() {
+    std::string reason;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, keep_innermost, &reason);
+    H5Eclear2(H5E_DEFAULT);
+    return reason.empty() ? "HDF5 could not read it" : "HDF5: " + reason;
+}
+
+bool has_fletcher32(hid_t set) {
+    Handle dcpl(H5Dget_create_plist(set), H5Pclose, "cannot get the creation list");
+    unsigned flags = 0;
+    std::size_t count = 0;
+    unsigned config = 0;
+    const herr_t found = H5Pget_filter_by_id2(dcpl.get(), H5Z_FILTER_FLETCHER32, &flags, &count,
+                                              nullptr, 0, nullptr, &config);
+    H5Eclear2(H5E_DEFAULT); // "not found" leaves an error on the stack
+    return found >= 0;
+}
+
+// Reads one dataset whole in its own file type (no conversion), which runs
+// the filter pipeline and so the checksum. False when it has no data.
+void verify_dataset(const std::string& path, hid_t file, const std::string& name,
+                    ChecksumReport& report) {
+    const hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+    if (set < 0) throw CorruptFile(path, "dataset " + name, hdf5_reason());
+    Handle owned(set, H5Dclose, "");
+    const hid_t type = H5Dget_type(set);
+    const hid_t space = H5Dget_space(set);
+    if (type < 0 || space < 0) {
+        if (type >= 0) H5Tclose(type);
+        if (space >= 0) H5Sclose(space);
+        throw CorruptFile(path, "dataset " + name, hdf5_reason());
+    }
+    Handle owned_type(type, H5Tclose, ""), owned_space(space, H5Sclose, "");
+    const hssize_t points = H5Sget_simple_extent_npoints(space);
+    const std::size_t bytes = points > 0 ? static_cast<std::size_t>(points) * H5Tget_size(type) : 0;
+    if (bytes == 0) return;
+    if (!has_fletcher32(set)) {
+        report.unprotected.push_back(name);
+        return;
+    }
+    std::vector<unsigned char> buffer(bytes);
+    if (H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
+        throw CorruptFile(path, "dataset " + name, hdf5_reason());
+    ++report.verified;
+}
+
+ChecksumReport verify_all(const std::string& path) {
+    QuietErrors quiet;
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) throw CorruptFile(path, "the file's metadata", hdf5_reason());
+    Handle owned(file, H5Fclose, "");
+    std::vector<std::string> links;
+    if (H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC, collect_name, &links) < 0)
+        throw CorruptFile(path, "the file's metadata (its groups)", hdf5_reason());
+    ChecksumReport report;
+    for (const std::string& name : links) {
+        const hid_t object = H5Oopen(file, name.c_str(), H5P_DEFAULT);
+        if (object < 0) throw CorruptFile(path, "object " + name, hdf5_reason());
+        const H5I_type_t kind = H5Iget_type(object);
+        H5Oclose(object);
+        if (kind == H5I_DATASET) verify_dataset(path, file, name, report);
+    }
+    return report;
+}
+
 } // namespace
+
+ChecksumReport verify_checksums(const std::string& path) {
+    return verify_all(path);
+}
+
+std::uint32_t hdf5_metadata_checksum(const void* bytes, std::size_t size) {
+    // lookup3's mixing of three 32-bit words (Jenkins 2006, public domain).
+    auto rot = [](std::uint32_t x, int k) { return (x << k) | (x >> (32 - k)); };
+    const auto* k = static_cast<const unsigned char*>(bytes);
+    std::uint32_t a = 0xdeadbeefu + static_cast<std::uint32_t>(size);
+    std::uint32_t b = a, c = a;
+    auto word = [&](std::size_t at, std::size_t count) {
+        std::uint32_t w = 0;
+        for (std::size_t j = 0; j < count; ++j)
+            w += static_cast<std::uint32_t>(k[at + j]) << (8 * j);
+        return w;
+    };
+    while (size > 12) {
+        a += word(0, 4);
+        b += word(4, 4);
+        c += word(8, 4);
+        a -= c, a ^= rot(c, 4), c += b;
+        b -= a, b ^= rot(a, 6), a += c;
+        c -= b, c ^= rot(b, 8), b += a;
+        a -= c, a ^= rot(c, 16), c += b;
+        b -= a, b ^= rot(a, 19), a += c;
+        c -= b, c ^= rot(b, 4), b += a;
+        size -= 12;
+        k += 12;
+    }
+    if (size == 0) return c;
+    a += word(0, std::min<std::size_t>(size, 4));
+    if (size > 4) b += word(4, std::min<std::size_t>(size - 4, 4));
+    if (size > 8) c += word(8, size - 8);
+    c ^= b, c -= rot(b, 14);
+    a ^= c, a -= rot(c, 11);
+    b ^= a, b -= rot(a, 25);
+    c ^= b, c -= rot(b, 16);
+    a ^= c, a -= rot(c, 4);
+    b ^= a, b -= rot(a, 14);
+    c ^= b, c -= rot(b, 24);
+    return c;
+}
 
 void write_snapshot(const std::string& path, const SnapshotData& data) {
     try {
@@ -553,8 +861,13 @@ std::vector<double> read_dataset(const std::string& path, const std::string& nam
     return read_field_or_throw<double>("io::read_dataset", path, name, false);
 }
 
-std::vector<std::int64_t> read_ids(const std::string& path, const std::string& name) {
-    return read_field_or_throw<std::int64_t>("io::read_ids", path, name, true);
+std::vector<std::uint64_t> read_ids(const std::string& path, const std::string& name) {
+    try {
+        return read_particle_ids(path, name);
+    } catch (const std::exception& e) {
+        throw std::runtime_error("io::read_ids: " + path + ": dataset PartType0/" + name + ": " +
+                                 e.what());
+    }
 }
 
 double read_header_double(const std::string& path, const std::string& attribute) {

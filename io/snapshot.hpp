@@ -20,6 +20,15 @@
 // H5Fclose leaves HDF5 1.10 unable to shut down). The price is one in-memory
 // copy of the file while it is written.
 //
+// Every dataset is written chunked with HDF5's Fletcher-32 checksum filter,
+// in the HDF5 1.10 file format, whose metadata (superblock, object headers,
+// attributes, chunk indexes) carries checksums of its own: a flipped byte
+// anywhere in what a reader uses fails the read, and verify_checksums reads
+// every dataset once to find it before a restart does any work.
+//
+// PartType0 datasets carry SWIFT's unit attributes (the "U_M exponent" and
+// the rest, from Dataset::units), so that swiftsimio reads them with units.
+//
 // The writer knows nothing about the engine: the run driver copies the
 // particle store into a SnapshotData.
 #pragma once
@@ -31,16 +40,39 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace io {
 
+// A dataset's physical dimensions as powers of SWIFT's base units (mass,
+// length, time, current, temperature) and what it holds, written as SWIFT's
+// per-dataset attributes. Code units are 1 cgs unit each (the Units group),
+// and the values are physical, not comoving.
+struct Units {
+    double mass = 0, length = 0, time = 0, current = 0, temperature = 0;
+    std::string description;
+};
+
 struct Dataset {
+    Dataset() = default;
+    Dataset(std::string name_, int columns_, std::vector<double> values_,
+            std::vector<std::int64_t> ids_ = {}, std::optional<Units> units_ = std::nullopt)
+        : name(std::move(name_)), columns(columns_), values(std::move(values_)),
+          ids(std::move(ids_)), units(std::move(units_)) {}
+
     std::string name;
     int columns = 1;               // 1 for scalars, 3 for vectors
     std::vector<double> values;    // row-major, size = rows * columns
     std::vector<std::int64_t> ids; // used instead of values for integer data
+    // The ids are uint64 bit patterns, written as uint64 (SWIFT's ParticleIDs type).
+    bool unsigned_ids = false;
+    std::optional<Units> units; // PartType0 datasets: SWIFT's unit attributes
     bool is_integer() const { return !ids.empty(); }
+
+    // A dataset of unsigned 64-bit integers, and its values read back.
+    static Dataset unsigned_integers(std::string name, const std::vector<std::uint64_t>& values);
+    std::vector<std::uint64_t> as_unsigned() const;
 };
 
 // A top-level group beside PartType0 (a checkpoint's engine state): datasets
@@ -70,8 +102,11 @@ struct SnapshotData {
     double kernel_gamma = 0;
 
     std::size_t particle_count() const;
-    void add(std::string name, int columns, std::vector<double> values);
+    void add(std::string name, int columns, std::vector<double> values,
+             std::optional<Units> units = std::nullopt);
     void add_ids(std::string name, std::vector<std::int64_t> ids);
+    // Particle ids as SWIFT writes them: uint64, dimensionless.
+    void add_particle_ids(std::string name, const std::vector<std::uint64_t>& ids);
 };
 
 // Writes atomically: a temporary file in the same folder, then rename.
@@ -82,11 +117,36 @@ void write_snapshot(const std::string& path, const SnapshotData& data);
 
 // Reading back, for restarts and tests.
 std::vector<double> read_dataset(const std::string& path, const std::string& name);
-std::vector<std::int64_t> read_ids(const std::string& path, const std::string& name);
+// Particle ids of any integer type; negative ids are refused (std::runtime_error
+// naming the particle), as SWIFT's ids are unsigned.
+std::vector<std::uint64_t> read_ids(const std::string& path, const std::string& name);
 double read_header_double(const std::string& path, const std::string& attribute);
 // Every dataset and text of a top-level group; throws std::runtime_error
 // naming the file and group when it is missing or unreadable.
 Group read_group(const std::string& path, const std::string& name);
+
+// A file whose bytes are not what was written: `object` names the dataset
+// (or "the file's metadata") whose checksum failed.
+struct CorruptFile : std::runtime_error {
+    CorruptFile(const std::string& path, std::string object, const std::string& reason);
+    std::string object;  // "dataset PartType0/Masses"
+    std::string problem; // what() without the path
+};
+
+struct ChecksumReport {
+    std::size_t verified = 0;             // datasets whose checksum was read and matched
+    std::vector<std::string> unprotected; // non-empty datasets written without one
+};
+
+// Reads every dataset of the file in full, so that HDF5 checks each one's
+// Fletcher-32 checksum and the metadata's checksums on the way. Throws
+// CorruptFile naming the first dataset that fails; a file written without
+// checksums (older versions, other codes) lists its datasets as unprotected.
+ChecksumReport verify_checksums(const std::string& path);
+
+// HDF5's metadata checksum (Bob Jenkins' lookup3 hash, byte by byte, initial
+// value 0), which the superblock and object headers of the 1.10 format carry.
+std::uint32_t hdf5_metadata_checksum(const void* bytes, std::size_t size);
 
 // Checking an input file before reading it (sph-run's --ics).
 // True when `path` exists and is an HDF5 file.

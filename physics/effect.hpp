@@ -222,10 +222,32 @@ struct Diagnostic {
     std::function<double(const BlockContext<Dim>&, const FieldView&)> partial;
 };
 
-// A snapshot dataset: a field, optionally multiplied by another (B = rho (B/rho)).
+// A quantity's dimensions as powers of mass, length and time, for the unit
+// attributes snapshots carry. Code units are one unit of each; B is in the
+// units where the magnetic pressure is B^2 / 2, dimensionally M^1/2 L^-1/2 t^-1
+// (Gaussian B / sqrt(4 pi)).
+struct Dimensions {
+    double mass = 0, length = 0, time = 0;
+};
+namespace dimensions {
+inline constexpr Dimensions none{};
+inline constexpr Dimensions length{0, 1, 0};
+inline constexpr Dimensions velocity{0, 1, -1};
+inline constexpr Dimensions mass{1, 0, 0};
+inline constexpr Dimensions density{1, -3, 0};
+inline constexpr Dimensions specific_energy{0, 2, -2};
+inline constexpr Dimensions pressure{1, -1, -2};
+inline constexpr Dimensions magnetic_field{0.5, -0.5, -1};
+inline constexpr Dimensions magnetic_divergence{0.5, -1.5, -1};
+} // namespace dimensions
+
+// A snapshot dataset: a field, optionally multiplied by another (B = rho (B/rho)),
+// with its dimensions and a line saying what it holds.
 struct Output {
     std::string dataset;
     Field field;
+    Dimensions dimensions;
+    std::string description;
     Field times = Field::count; // count: none
 };
 

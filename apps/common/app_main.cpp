@@ -3,7 +3,9 @@
 #include "apps/common/checkpoint.hpp"
 #include "apps/common/checks.hpp"
 #include "apps/common/config_check.hpp"
+#include "apps/common/run_folder.hpp"
 #include "io/atomic_file.hpp"
+#include "io/output_folder.hpp"
 
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
@@ -15,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -40,8 +43,9 @@ Parameters resolved_parameters(const CLI::App& app) {
     Parameters params;
     for (const CLI::Option* o : app.get_options()) {
         const std::string& flag = o->get_name();
-        if (flag == "--help" || flag == "--config" || flag == "--restart" || flag == "--overwrite")
-            continue; // how the run was launched, not what it is
+        if (flag.empty() || flag == "--help" || flag == "--config" || flag == "--restart" ||
+            flag == "--overwrite")
+            continue; // how the run was launched (or hidden: the --app that wrote a config)
         std::string value;
         const auto& res = o->results();
         if (res.empty()) value = list_as_given(o->get_default_str());
@@ -131,56 +135,39 @@ bool is_run_control(const std::string& flag) {
 // is not part of that, so rerunning it reproduces the run from t = 0.
 std::string recorded_config(const CLI::App& app) {
     std::istringstream in(app.config_to_str(true, true));
-    std::string line, out, comment;
+    std::string line, out, comment, app_line;
     while (std::getline(in, line)) {
         if (!line.empty() && line.front() == '#') {
             comment += line + "\n";
             continue;
         }
         const bool launch_only = line.rfind("restart=", 0) == 0 || line.rfind("overwrite=", 0) == 0;
-        if (!launch_only) out += comment + line + "\n";
+        if (line.rfind("app=", 0) == 0)
+            app_line = "# The app that wrote this file: another app refuses it.\n" + line + "\n";
+        else if (!launch_only)
+            out += comment + line + "\n";
         comment.clear();
     }
-    return out + comment;
+    return app_line + out + comment;
 }
 
-std::string listed(const std::vector<std::string>& files) {
-    std::size_t snapshots = 0;
-    std::string text;
-    for (const auto& f : files) {
-        if (f.rfind("snapshot_", 0) == 0) {
-            ++snapshots;
-            continue;
-        }
-        text += (text.empty() ? "" : ", ") + f;
+// The folder that holds `path` ("." for a bare file name).
+std::string folder_of(const std::string& path) {
+    const auto parent = std::filesystem::path(path).parent_path();
+    return parent.empty() ? "." : parent.string();
+}
+
+// A config file records the app that wrote it (a hidden --app option, so that
+// the strict parse accepts the key); another app's file is refused before its
+// values are parsed (they may not even be valid for this app).
+void check_recorded_app(const std::string& self, const std::vector<std::string>& configs) {
+    for (const auto& path : configs) {
+        const auto recorded = config_value(path, "app");
+        if (!recorded || *recorded == self) continue;
+        throw std::invalid_argument("--config " + path + " was written by " + *recorded + ", not " +
+                                    self + ": run it with " + *recorded +
+                                    " (an app's config.toml holds that app's options)");
     }
-    if (snapshots)
-        text += (text.empty() ? "" : ", ") + std::to_string(snapshots) +
-                (snapshots == 1 ? " snapshot" : " snapshots");
-    return text;
-}
-
-bool same_folder(const std::string& a, const std::string& b) {
-    std::error_code ec;
-    const bool same = std::filesystem::equivalent(a.empty() ? "." : a, b.empty() ? "." : b, ec);
-    return !ec && same;
-}
-
-// Refuses, before any work, an --out that holds another run unless asked.
-void check_output_folder(const CommonOptions& opt) {
-    if (opt.describe) return; // writes nothing
-    const auto files = run_files_in(opt.out);
-    const bool continuing =
-        !opt.restart.empty() &&
-        same_folder(std::filesystem::path(opt.restart).parent_path().string(), opt.out);
-    if (continuing && opt.overwrite)
-        throw std::invalid_argument("--overwrite would remove the checkpoint that --restart " +
-                                    opt.restart + " continues from");
-    if (!files.empty() && !opt.overwrite && !continuing)
-        throw std::invalid_argument(
-            "--out " + opt.out + " holds another run's files (" + listed(files) +
-            "); pass --overwrite to replace them, --restart " + opt.out +
-            "/checkpoint.hdf5 to continue that run, or choose another --out");
 }
 
 } // namespace
@@ -188,6 +175,8 @@ void check_output_folder(const CommonOptions& opt) {
 int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
              const std::function<int(const Parameters&)>& body) {
     std::vector<std::string> args(argv + 1, argv + argc);
+    const std::string self = std::filesystem::path(argv[0]).filename().string();
+    const std::vector<std::string> user_configs = config_paths(argc, argv);
     std::string restart_config; // the checkpoint's configuration, read under --restart
     if (const std::string restart = flag_value(args, "--restart"); !restart.empty()) {
         const auto flags = given_flags(args);
@@ -202,8 +191,8 @@ int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
                 return exit_bad_input;
             }
         try {
+            verify_checkpoint(restart); // every dataset's checksum, before any of it is used
             const auto origin = checkpoint_origin(restart);
-            const std::string self = std::filesystem::path(argv[0]).filename().string();
             if (origin.app != self)
                 throw std::invalid_argument("--restart: " + restart + " is a checkpoint of " +
                                             origin.app + ", not of " + self);
@@ -212,7 +201,15 @@ int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
             std::cerr << "error: " << e.what() << "\n";
             return exit_bad_input;
         }
+        // A restart continues in the folder that holds the checkpoint now, not
+        // the one the run was started in (it may have been moved or copied).
+        if (std::find(flags.begin(), flags.end(), "--out") == flags.end())
+            args.insert(args.end(), {"--out", folder_of(restart)});
     }
+    std::string recorded_app = self;
+    app.add_option("--app", recorded_app, "the app that wrote a config file")
+        ->group("") // hidden: config.toml records it, a user never gives it
+        ->capture_default_str();
     std::string config_file;
     if (!restart_config.empty()) { // parsed as a config file; the command line wins
         config_file = (std::filesystem::temp_directory_path() /
@@ -221,6 +218,12 @@ int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
         io::write_text_atomic(config_file, restart_config);
         args.insert(args.begin(), {"--config", config_file});
     }
+    try {
+        check_recorded_app(self, user_configs);
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return exit_bad_input;
+    }
     std::vector<char*> argv2{argv[0]};
     for (auto& a : args)
         argv2.push_back(a.data());
@@ -228,12 +231,19 @@ int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
     if (!config_file.empty()) std::filesystem::remove(config_file);
     if (parsed >= 0) return parsed;
     try {
+        if (recorded_app != self) // given on the command line: the hidden flag is no flag
+            throw std::invalid_argument("--app " + recorded_app + ": unknown flag");
+        if (opt.out.empty())
+            throw std::invalid_argument("--out: the output folder must not be empty (give a "
+                                        "folder name, such as out/run)");
+        opt.inputs.insert(opt.inputs.end(), user_configs.begin(), user_configs.end());
+        if (!opt.restart.empty()) opt.inputs.push_back(opt.restart);
         std::unique_ptr<tbb::global_control> threads;
         if (opt.threads > 0)
             threads =
                 std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       static_cast<std::size_t>(opt.threads));
-        check_output_folder(opt);
+        check_run_folder(opt);
         prepare_outputs(opt);
         opt.config_text = recorded_config(app);
         return body(resolved_parameters(app));
@@ -251,14 +261,35 @@ int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
     }
 }
 
+namespace {
+std::set<std::string> names_in(const std::string& folder) {
+    std::set<std::string> names;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
+        names.insert(entry.path().filename().string());
+    return names;
+}
+} // namespace
+
 void plot(const std::vector<std::string>& args) {
     if (args.empty()) return;
+    // What a plotting script writes into the run's folder is the run's too:
+    // its --out file is listed before it runs, anything else new after.
+    io::OutputFolder* folder = io::current_folder();
+    const std::set<std::string> before =
+        folder ? names_in(folder->path()) : std::set<std::string>{};
+    for (std::size_t k = 1; k < args.size(); ++k)
+        if (args[k - 1] == "--out") io::claim_output(args[k]);
     std::string cmd =
         "/usr/bin/python3 " + shell_quote(std::string(SPMHD_SCRIPTS_DIR) + "/" + args[0]);
     for (std::size_t k = 1; k < args.size(); ++k)
         cmd += " " + shell_quote(args[k]);
     if (std::system(cmd.c_str()) != 0)
         std::cerr << "warning: plotting failed (" << cmd << "); the data files are written\n";
+    if (!folder) return;
+    for (const std::string& name : names_in(folder->path()))
+        if (!before.contains(name) && name.find(".tmp.") == std::string::npos)
+            folder->claim((std::filesystem::path(folder->path()) / name).string());
 }
 
 } // namespace apps

@@ -1,10 +1,18 @@
 #include "apps/common/checkpoint.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
 namespace apps {
+
+namespace {
+io::Units io_units(const physics::Dimensions& d, std::string description) {
+    return {
+        .mass = d.mass, .length = d.length, .time = d.time, .description = std::move(description)};
+}
+} // namespace
 
 template <int Dim>
 io::SnapshotData snapshot_data(const engine::Simulation<Dim>& sim,
@@ -29,10 +37,16 @@ io::SnapshotData snapshot_data(const engine::Simulation<Dim>& sim,
     std::vector<double> coords(3 * n, 0.0);
     for (int d = 0; d < Dim; ++d) {
         const double* x = p.col(Field::position, d);
-        for (std::size_t i = 0; i < n; ++i) // relative to the box corner, as SWIFT writes them
-            coords[3 * i + d] = x[i] - box.lo[d];
+        const double length = box.length(d);
+        for (std::size_t i = 0; i < n; ++i) { // relative to the box corner, as SWIFT writes them
+            double xi = x[i] - box.lo[d];
+            // A position just below hi can round to BoxSize here; the box is [0, BoxSize).
+            if (box.periodic[d] && xi >= length) xi -= length;
+            coords[3 * i + d] = xi;
+        }
     }
-    snap.add("Coordinates", 3, std::move(coords));
+    snap.add("Coordinates", 3, std::move(coords),
+             io_units(physics::dimensions::length, "Positions of the particles"));
     // The engine's h (support radius H = kernel_radius * h) is written in
     // SWIFT's convention, h_swift = H / gamma_K; the io layer adds yt's
     // SmoothingLength = H (README, "Snapshot conventions").
@@ -44,7 +58,10 @@ io::SnapshotData snapshot_data(const engine::Simulation<Dim>& sim,
             snap.hydro_scheme[key] = value;
         for (const auto& out : effect.outputs) {
             const int comps = p.components(out.field);
-            const int columns = comps == 1 ? 1 : 3; // vectors are N x 3 in every dimension
+            // Vectors are N x 3 in every dimension (SWIFT's layout), padded with zeros.
+            const bool scalar = physics::field_info[static_cast<std::size_t>(out.field)].shape ==
+                                physics::Shape::scalar;
+            const int columns = scalar ? 1 : 3;
             std::vector<double> values(static_cast<std::size_t>(columns) * n, 0.0);
             const double* scale = out.times == Field::count ? nullptr : p.col(out.times);
             const double factor = out.field == Field::smoothing_length ? h_to_swift : 1.0;
@@ -54,10 +71,11 @@ io::SnapshotData snapshot_data(const engine::Simulation<Dim>& sim,
                     values[static_cast<std::size_t>(columns) * i + c] =
                         factor * (scale ? scale[i] * x[i] : x[i]);
             }
-            snap.add(out.dataset, columns, std::move(values));
+            snap.add(out.dataset, columns, std::move(values),
+                     io_units(out.dimensions, out.description));
         }
     }
-    snap.add_ids("ParticleIDs", p.ids());
+    snap.add_particle_ids("ParticleIDs", p.ids());
     return snap;
 }
 
@@ -120,12 +138,16 @@ private:
     io::Group g_;
 };
 
-io::Group read_checkpoint_group(const std::string& path) {
+void require_hdf5_file(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
         throw std::invalid_argument("--restart: " + path + ": no such file");
     if (!io::is_hdf5_file(path))
         throw std::invalid_argument("--restart: " + path + " is not an HDF5 file");
+}
+
+io::Group read_checkpoint_group(const std::string& path) {
+    require_hdf5_file(path);
     try {
         return io::read_group(path, group_name);
     } catch (const std::exception& e) {
@@ -152,7 +174,7 @@ void write_checkpoint(const std::string& path, const engine::Simulation<Dim>& si
     add_integer(g, "reruns", static_cast<std::int64_t>(s.reruns));
     add_integer(g, "bisections", static_cast<std::int64_t>(s.bisections));
     add_integer(g, "velocity_components", s.velocity_components);
-    g.datasets.push_back({"ids", 1, {}, s.ids});
+    g.datasets.push_back(io::Dataset::unsigned_integers("ids", s.ids));
     add_named(g, "field.", s.columns);
     add_named(g, "neighbours.", s.neighbour_reference);
     add_named(g, "effect.", s.effects);
@@ -176,6 +198,21 @@ void write_checkpoint(const std::string& path, const engine::Simulation<Dim>& si
     io::write_snapshot(path, snap);
 }
 
+void verify_checkpoint(const std::string& path) {
+    require_hdf5_file(path);
+    try {
+        const io::ChecksumReport report = io::verify_checksums(path);
+        if (!report.unprotected.empty())
+            std::fprintf(stderr,
+                         "note: --restart %s: %zu datasets were written without checksums (an "
+                         "older version); they are not verified\n",
+                         path.c_str(), report.unprotected.size());
+    } catch (const io::CorruptFile& e) {
+        throw std::invalid_argument("--restart: " + std::string(e.what()) +
+                                    "; restart from an intact copy of the checkpoint");
+    }
+}
+
 Checkpoint read_checkpoint(const std::string& path) {
     const Reader r(path, read_checkpoint_group(path));
     Checkpoint cp;
@@ -190,7 +227,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     // Checkpoints written before the count existed continue from zero.
     s.bisections = r.has("bisections") ? static_cast<std::uint64_t>(r.integer("bisections")) : 0;
     s.velocity_components = static_cast<int>(r.integer("velocity_components"));
-    s.ids = r.get("ids").ids;
+    s.ids = r.get("ids").as_unsigned(); // older checkpoints: int64, never negative
     s.columns = r.named("field.");
     s.neighbour_reference = r.named("neighbours.");
     s.effects = r.named("effect.");

@@ -48,6 +48,12 @@ template <int Dim>
 void write_checkpoint(const std::string& path, const engine::Simulation<Dim>& sim,
                       const std::map<std::string, std::string>& parameters, const RunState& run);
 
+// Reads every dataset of the file and checks its checksum (io::verify_checksums)
+// before any of it is used: throws std::invalid_argument naming the file and
+// the dataset that fails. A checkpoint written before checksums existed is
+// let through with a note on stderr.
+void verify_checkpoint(const std::string& path);
+
 // Throws std::invalid_argument naming the file when it is not a checkpoint.
 Checkpoint read_checkpoint(const std::string& path);
 // The app and the resolved configuration recorded in a checkpoint (for --restart).

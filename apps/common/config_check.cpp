@@ -173,4 +173,23 @@ void check_config_file(const std::string& path, const std::vector<std::string>& 
     check_config_text(os.str(), path, keys);
 }
 
+std::optional<std::string> config_value(const std::string& path, const std::string& key) {
+    std::ifstream in(path);
+    auto trim = [](std::string s) {
+        const auto first = s.find_first_not_of(" \t\r");
+        const auto last = s.find_last_not_of(" \t\r");
+        return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
+    };
+    for (std::string line; std::getline(in, line);) {
+        const auto eq = line.find('=');
+        if (eq == std::string::npos || trim(line.substr(0, eq)) != key) continue;
+        std::string value = trim(line.substr(eq + 1));
+        if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
+            value.back() == value.front())
+            value = value.substr(1, value.size() - 2);
+        return value;
+    }
+    return std::nullopt;
+}
+
 } // namespace apps

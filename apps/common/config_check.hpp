@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,5 +41,9 @@ std::string nearest_key(const std::string& word, const std::vector<std::string>&
 void check_config_text(const std::string& text, const std::string& path,
                        const std::vector<std::string>& keys);
 void check_config_file(const std::string& path, const std::vector<std::string>& keys);
+
+// The unquoted value of `key` in a config file; nullopt when the file does
+// not set it or cannot be read.
+std::optional<std::string> config_value(const std::string& path, const std::string& key);
 
 } // namespace apps

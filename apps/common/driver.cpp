@@ -5,6 +5,7 @@
 
 #include "apps/common/checkpoint.hpp"
 #include "apps/common/mhd_options.hpp"
+#include "apps/common/run_folder.hpp"
 #include "engine/audit.hpp"
 #include "io/atomic_file.hpp"
 #include "io/snapshot.hpp"
@@ -25,6 +26,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -122,9 +124,14 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
         ->check(finite_number())
         ->capture_default_str();
     app.add_option("--restart", opt.restart,
-                   "continue the run recorded in this checkpoint (OUT/checkpoint.hdf5), bitwise as "
-                   "if never stopped; its configuration is used, and only run controls (--t-end, "
-                   "--out, --threads, --max-steps, checkpoints, output flags) may change");
+                   "continue the run recorded in this checkpoint (OUT/checkpoint.hdf5), in the "
+                   "folder that holds it unless --out says otherwise; its configuration is used, "
+                   "and only run controls may change: --out, --threads, --schedule, --t-end, "
+                   "--dt-out, --max-snapshots, --max-steps, --checkpoint-every, --checkpoint-dt, "
+                   "--divb-limit, --quiet, --no-plot, --no-snapshots, --trace, --graph-json. The "
+                   "steps are bitwise those of the run never stopped, whatever --threads and "
+                   "--schedule, unless --dt-out or --t-end changes: steps end on output times, so "
+                   "other output times change the steps after the restart");
     app.add_option("--checkpoint-every", opt.checkpoint_every,
                    "wall-clock minutes between checkpoints (0: only at the end and on SIGINT, "
                    "SIGTERM or SIGHUP)")
@@ -381,59 +388,39 @@ std::string snapshot_name(const std::string& dir, int index) {
 
 // --- output folders -------------------------------------------------------
 
-bool is_run_file(const std::string& name) {
-    static const std::vector<std::string> exact{"config.toml", "summary.json", "energy.csv",
-                                                "checkpoint.hdf5"};
-    if (std::find(exact.begin(), exact.end(), name) != exact.end()) return true;
-    return name.rfind("snapshot_", 0) == 0 && name.ends_with(".hdf5");
-}
-
-std::vector<std::string> run_files_in(const std::string& folder) {
-    std::vector<std::string> found;
-    std::error_code ec;
-    if (!std::filesystem::is_directory(folder, ec)) return found;
-    for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
-        if (entry.is_regular_file(ec) && is_run_file(entry.path().filename().string()))
-            found.push_back(entry.path().filename().string());
-    std::sort(found.begin(), found.end());
-    return found;
-}
-
 namespace {
 
-// What an app writes into its folder besides the run files (plots, profiles).
-bool is_app_product(const std::string& name) {
-    return is_run_file(name) || name.ends_with(".png") || name.ends_with(".csv") ||
-           name == "trace.json";
-}
-
-// A temporary file "<name>.tmp.<pid>" whose writer is gone (killed mid-write).
-bool is_stale_temporary(const std::string& name) {
-    const auto at = name.rfind(".tmp.");
-    if (at == std::string::npos) return false;
-    const std::string digits = name.substr(at + 5);
-    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)) return false;
-    const long pid = std::strtol(digits.c_str(), nullptr, 10);
-    return pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
-}
-
-void prepare_folder(const CommonOptions& opt, bool continuing) {
-    std::error_code ec;
-    std::filesystem::create_directories(opt.out, ec);
-    if (ec)
-        throw std::runtime_error(opt.out + ": cannot create the output folder: " + ec.message());
-    for (const auto& entry : std::filesystem::directory_iterator(opt.out, ec)) {
-        const std::string name = entry.path().filename().string();
-        const bool old_output = opt.overwrite && !continuing && is_app_product(name);
-        if (entry.is_regular_file(ec) && (old_output || is_stale_temporary(name)))
-            std::filesystem::remove(entry.path(), ec);
+// The kernel support must fit twice into a periodic box: a resolution too
+// coarse for --hfact is the user's input, named as such.
+template <int Dim>
+void check_support(const engine::Simulation<Dim>& sim, const CommonOptions& opt) {
+    try {
+        sim.check_support_fits_box();
+    } catch (const engine::SupportExceedsBox& e) {
+        const char axis[] = {'x', 'y', 'z'};
+        throw std::invalid_argument(
+            "--hfact " + short_number(hfact_from(opt)) + " with --n " + std::to_string(opt.n) +
+            ": the kernel support radius (" + short_number(e.radius) +
+            ") is not smaller than half the periodic box (" + short_number(e.length) + " along " +
+            axis[e.axis] +
+            "), so a particle would meet its own periodic image; lower --hfact or raise --n");
     }
+}
+
+void prepare_folder(const CommonOptions& opt, const std::string& app) {
+    take_run_folder(opt, app);
     if (!opt.config_text.empty()) io::write_text_atomic(opt.out + "/config.toml", opt.config_text);
 }
 
 } // namespace
 
 // --- the run loop ---------------------------------------------------------
+
+double checkpoint_wait_seconds(double cadence_minutes, bool first) {
+    if (!(cadence_minutes > 0)) return std::numeric_limits<double>::infinity();
+    const double cadence = 60.0 * cadence_minutes;
+    return first ? std::min(60.0, cadence) : cadence;
+}
 
 namespace {
 template <int Dim>
@@ -558,14 +545,11 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         while (next_out <= sim.time() && next_out < opt_.t_end)
             next_out = std::min(next_out + opt_.dt_out, opt_.t_end);
     }
-    // Continuing in the checkpoint's own folder keeps its files; another folder is a new one.
-    std::error_code ec;
     const std::filesystem::path checkpoint_in =
         restarting ? std::filesystem::path(opt_.restart).parent_path() : "";
-    const bool continuing =
-        restarting &&
-        std::filesystem::equivalent(checkpoint_in.empty() ? "." : checkpoint_in, opt_.out, ec);
-    prepare_folder(opt_, continuing);
+    if (!restarting) check_support(sim, opt_); // bad input, refused before the folder is touched
+    // Continuing in the checkpoint's own folder keeps its files; another folder is a new one.
+    prepare_folder(opt_, app_);
     sim.set_schedule(schedule_from(opt_));
     sim.enable_trace(!opt_.trace.empty());
     nlohmann::json summary = {{"app", app_},
@@ -583,6 +567,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     const double leg_start_time = sim.time(); // a restarted leg's ETA counts from here
     auto last_progress = t_start;
     auto last_checkpoint = t_start;
+    double checkpoint_wait = checkpoint_wait_seconds(opt_.checkpoint_every, true);
     const std::string checkpoint_path = opt_.out + "/checkpoint.hdf5";
     const double dt_cp = opt_.checkpoint_dt;
     double next_checkpoint_time =
@@ -612,6 +597,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         state.stability = monitor.save();
         write_checkpoint(checkpoint_path, sim, parameters_, state);
         last_checkpoint = clock::now();
+        checkpoint_wait = checkpoint_wait_seconds(opt_.checkpoint_every, false);
     };
 
     SignalGuard signals;
@@ -645,9 +631,8 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
                 next_out = std::min(next_out + opt_.dt_out, opt_.t_end);
             }
             const auto now = clock::now();
-            const bool wall_due = opt_.checkpoint_every > 0 &&
-                                  std::chrono::duration<double>(now - last_checkpoint).count() >=
-                                      60.0 * opt_.checkpoint_every;
+            const bool wall_due =
+                std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint_wait;
             const bool time_due = dt_cp > 0 && sim.time() >= next_checkpoint_time - eps;
             if (time_due)
                 while (next_checkpoint_time <= sim.time() + eps)

@@ -62,10 +62,11 @@ template <int Dim>
 void write_snapshot(const std::string& path, const engine::Simulation<Dim>& sim,
                     const std::map<std::string, std::string>& parameters);
 
-// The files a run writes into its folder (config.toml, summary.json,
-// energy.csv, snapshots, checkpoint.hdf5): another run's, if present.
-bool is_run_file(const std::string& name);
-std::vector<std::string> run_files_in(const std::string& folder);
+// Wall seconds from one checkpoint (or the start of the run) to the next:
+// the first comes after a minute, or sooner at a shorter cadence, so that a
+// run killed at any time after its first minute resumes; then one every
+// `cadence_minutes` (--checkpoint-every). 0 minutes: none (infinity).
+double checkpoint_wait_seconds(double cadence_minutes, bool first);
 
 template <int Dim>
 class Run {

@@ -55,7 +55,11 @@ struct CommonOptions {
     double checkpoint_dt = 0;     // simulated time between checkpoints; 0: off
     std::size_t max_steps = 0;    // stop (with a checkpoint) after this many steps; 0: no limit
     bool overwrite = false;       // replace another run's files in --out
-    std::string config_text;      // not a flag: the resolved config.toml (set by app_main)
+    // Not flags: the files this run reads (--config, --restart, an app's own
+    // such as sph-run's --ics), which it never removes or replaces; app_main
+    // adds the common ones, an app its own (in its parse callback).
+    std::vector<std::string> inputs;
+    std::string config_text; // not a flag: the resolved config.toml (set by app_main)
 };
 
 void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_meaning);

@@ -68,7 +68,7 @@ void StabilityMonitor<Dim>::sample_separation(const engine::Simulation<Dim>& sim
 
 template <int Dim>
 void StabilityMonitor<Dim>::merge_separation(const engine::ClosestPair& c, double time) {
-    if (c.id_a >= 0 && (min_separation_ < 0 || c.ratio < min_separation_)) {
+    if (c.found() && (min_separation_ < 0 || c.ratio < min_separation_)) {
         min_separation_ = c.ratio;
         min_separation_time_ = time;
         min_separation_ids_[0] = static_cast<double>(c.id_a);
@@ -113,8 +113,8 @@ nlohmann::json StabilityMonitor<Dim>::report(const engine::Simulation<Dim>& sim,
         r["min_separation"] = {{"over_local_spacing", last.min_separation_},
                                {"time", last.min_separation_time_},
                                {"ids",
-                                {static_cast<std::int64_t>(last.min_separation_ids_[0]),
-                                 static_cast<std::int64_t>(last.min_separation_ids_[1])}}};
+                                {static_cast<std::uint64_t>(last.min_separation_ids_[0]),
+                                 static_cast<std::uint64_t>(last.min_separation_ids_[1])}}};
     return r;
 }
 

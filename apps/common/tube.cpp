@@ -1,4 +1,5 @@
 #include "apps/common/tube.hpp"
+#include "apps/common/validators.hpp"
 
 #include "io/atomic_file.hpp"
 
@@ -70,7 +71,7 @@ void check_tube_n(const TubeConfig& cfg, int n) {
 
 engine::Particles<1> make_tube_1d(const TubeConfig& cfg, int n, double hfact, bool mhd) {
     if (!(cfg.gamma > 1.0))
-        throw std::invalid_argument("--gamma: " + std::to_string(cfg.gamma) +
+        throw std::invalid_argument("--gamma: " + short_number(cfg.gamma) +
                                     " is not allowed; an adiabatic gas needs gamma > 1");
     check_tube_n(cfg, n);
     const double L = cfg.half_length;

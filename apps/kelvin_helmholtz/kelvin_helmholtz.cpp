@@ -137,7 +137,7 @@ void equalise_pressure(engine::Particles<2>& p, const engine::Scene<2>& scene) {
     engine::Simulation<2> probe(scene, p);
     probe.initialise();
     // The engine sorts its particles: match by id.
-    std::unordered_map<std::int64_t, std::size_t> by_id;
+    std::unordered_map<engine::ParticleId, std::size_t> by_id;
     for (std::size_t k = 0; k < p.size(); ++k)
         by_id[p.ids()[k]] = k;
     const auto& q = probe.particles();

@@ -241,6 +241,12 @@ IcsHeader read_ics_header(const std::string& path, const IcsRequest& request) {
     if (!std::filesystem::exists(path, ec)) refuse(path, "no such file");
     if (std::filesystem::is_directory(path, ec)) refuse(path, "is a folder, not an HDF5 file");
     if (!io::is_hdf5_file(path)) refuse(path, "not an HDF5 file (or not readable)");
+    // Snapshots of this code carry checksums: every one is checked before use.
+    try {
+        io::verify_checksums(path);
+    } catch (const io::CorruptFile& e) {
+        refuse(path, e.problem);
+    }
     auto attribute = [&](const std::string& group, const std::string& name) {
         return bad_input_on_error([&] { return io::read_attribute(path, group, name); });
     };
@@ -350,7 +356,7 @@ InitialConditions<Dim> read_initial_conditions(const IcsHeader& h, const IcsRequ
     if (request.mhd)
         B = read_checked(h, "MagneticFluxDensities", 3, "--mhd needs the magnetic field B");
 
-    std::vector<std::int64_t> ids;
+    std::vector<engine::ParticleId> ids;
     if (const auto shape = shape_of(h.path, "ParticleIDs")) {
         if (!((shape->size() == 1 && (*shape)[0] == n) ||
               (shape->size() == 2 && (*shape)[0] == n && (*shape)[1] == 1)))

@@ -55,12 +55,8 @@ void check_flags(const RunSettings& s, const apps::CommonOptions& opt,
         if (s.sound_speed != defaults.sound_speed)
             throw std::invalid_argument("--sound-speed needs --eos isothermal (an adiabatic gas "
                                         "takes its sound speed from u and --gamma)");
-        if (!(s.gamma > 1.0))
-            throw std::invalid_argument("--gamma: " + std::to_string(s.gamma) +
-                                        " is not allowed; an adiabatic gas needs gamma > 1");
     } else {
         if (s.gamma != defaults.gamma) throw std::invalid_argument("--gamma needs --eos adiabatic");
-        if (!(s.sound_speed > 0)) throw std::invalid_argument("--sound-speed: must be positive");
         if (opt.conductivity_switch != common.conductivity_switch ||
             (opt.alpha_u != common.alpha_u && opt.alpha_u != 0))
             throw std::invalid_argument("--conductivity-switch / --alpha-u: artificial "
@@ -116,8 +112,11 @@ int main(int argc, char** argv) {
     app.add_option("--eos", s.eos, "equation of state")
         ->check(CLI::IsMember({"adiabatic", "isothermal"}))
         ->capture_default_str();
-    app.add_option("--gamma", s.gamma, "adiabatic index (--eos adiabatic)")->capture_default_str();
+    app.add_option("--gamma", s.gamma, "adiabatic index (--eos adiabatic)")
+        ->check(apps::finite_range(1, apps::no_limit, apps::open_low))
+        ->capture_default_str();
     app.add_option("--sound-speed", s.sound_speed, "sound speed (--eos isothermal)")
+        ->check(apps::finite_range(0, apps::no_limit, apps::open_low))
         ->capture_default_str();
     app.add_option("--periodic", s.periodic,
                    "periodicity: file (RuntimePars/PeriodicBoundariesOn), on or off (every axis)")
@@ -127,8 +126,13 @@ int main(int argc, char** argv) {
                  "magnetised run: reads PartType0/MagneticFluxDensities; the MHD flags apply");
     apps::MhdOptions mopt;
     apps::add_mhd_options(app, mopt);
-    return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
+    // With the parse: the flags are checked before the output folder is, and
+    // the --ics file is never removed or replaced by this run.
+    app.callback([&] {
         check_flags(s, opt, mopt);
+        opt.inputs.push_back(s.ics);
+    });
+    return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         apps::run::IcsRequest request;
         request.adiabatic = s.eos == "adiabatic";
         request.mhd = s.mhd;

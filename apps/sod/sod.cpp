@@ -1,6 +1,7 @@
 #include "apps/sod/sod.hpp"
 
 #include "apps/common/tube.hpp"
+#include "apps/common/validators.hpp"
 #include "io/atomic_file.hpp"
 #include "physics/exact/riemann.hpp"
 
@@ -19,7 +20,7 @@ physics::exact::RiemannSolver exact_solver(const SodConfig& cfg) {
 
 void check(const SodConfig& cfg, int multiple) {
     if (!(cfg.gamma > 1.0))
-        throw std::invalid_argument("--gamma: " + std::to_string(cfg.gamma) +
+        throw std::invalid_argument("--gamma: " + short_number(cfg.gamma) +
                                     " is not allowed; an adiabatic gas needs gamma > 1");
     if (cfg.n <= 0 || cfg.n % multiple != 0)
         throw std::invalid_argument("--n: " + std::to_string(cfg.n) +

@@ -29,12 +29,14 @@ struct TurbulenceOptions {
 };
 
 // Mean of an app column over t >= t_from (the steady state).
-double mean_from(const std::vector<std::pair<double, double>>& history, double t_from) {
+// The mean over t >= t_from; null (JSON) when the run ended before t_from.
+nlohmann::json mean_from(const std::vector<std::pair<double, double>>& history, double t_from) {
     double sum = 0;
     std::size_t n = 0;
     for (const auto& [t, v] : history)
         if (t >= t_from) sum += v, ++n;
-    return n ? sum / static_cast<double>(n) : (history.empty() ? 0 : history.back().second);
+    if (n == 0) return nullptr;
+    return sum / static_cast<double>(n);
 }
 
 } // namespace
@@ -190,10 +192,13 @@ int main(int argc, char** argv) {
                     }
                     title += ", " + mopt.resistivity_switch;
                 }
-                std::printf("turbulence %d^3: t = %.3g T, rms Mach %.3g (mean over t >= 2T: "
-                            "%.3g)\n",
+                const auto& steady = diag["mach_rms_mean_after_2T"];
+                const std::string steady_text = steady.is_null()
+                                                    ? "none: the run ended before 2 T"
+                                                    : apps::title_number(steady.get<double>());
+                std::printf("turbulence %d^3: t = %.3g T, rms Mach %.3g (mean over t >= 2T: %s)\n",
                             opt.n, s.time() / T, diag["mach_rms_final"].get<double>(),
-                            diag["mach_rms_mean_after_2T"].get<double>());
+                            steady_text.c_str());
                 if (!opt.no_plot && !opt.no_snapshots) {
                     plot.insert(plot.end(), {"--title", title});
                     apps::plot(plot);

@@ -95,7 +95,8 @@ Effect<Dim> conduction(const ConductivitySwitch& sw) {
         },
         sw);
     add_mean_and_max(e.diagnostics, "alpha_u", F::alpha_cond);
-    e.outputs = {{"ConductivityParameters", F::alpha_cond}};
+    e.outputs = {{"ConductivityParameters", F::alpha_cond, physics::dimensions::none,
+                  "Artificial conductivity parameters alpha_u of the particles"}};
     e.scheme = {{"Conductivity switch", switch_name(sw)}};
     return e;
 }

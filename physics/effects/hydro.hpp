@@ -62,11 +62,14 @@ Effect<Dim> hydro_core(TimestepFactors factors) {
                                      return block_sum(ctx,
                                                       [&](std::size_t i) { return m[i] * vd[i]; });
                                  }});
-    e.outputs = {{"Velocities", F::velocity},
-                 {"Masses", F::mass},
-                 {"SmoothingLengths", F::smoothing_length},
-                 {"Densities", F::density},
-                 {"Pressures", F::pressure}};
+    namespace dim = physics::dimensions;
+    e.outputs = {{"Velocities", F::velocity, dim::velocity, "Velocities of the particles"},
+                 {"Masses", F::mass, dim::mass, "Masses of the particles"},
+                 {"SmoothingLengths", F::smoothing_length, dim::length,
+                  "Smoothing lengths h = H / Kernel gamma (SWIFT's convention; H the kernel's "
+                  "support radius)"},
+                 {"Densities", F::density, dim::density, "SPH densities of the particles"},
+                 {"Pressures", F::pressure, dim::pressure, "Pressures of the particles"}};
     // Courant and force conditions in one sweep (DESIGN section 4).
     e.timestep_limits.push_back(
         {"courant and force",
@@ -135,7 +138,8 @@ Effect<Dim> adiabatic_gas(Adiabatic eos) {
                                  const double* u = v.own(F::internal_energy);
                                  return block_sum(ctx, [&](std::size_t i) { return m[i] * u[i]; });
                              }});
-    e.outputs = {{"InternalEnergies", F::internal_energy}};
+    e.outputs = {{"InternalEnergies", F::internal_energy, physics::dimensions::specific_energy,
+                  "Specific internal energies of the particles"}};
     e.scheme = {{"Equation of state", "adiabatic"}, {"Adiabatic index", std::to_string(eos.gamma)}};
     return e;
 }

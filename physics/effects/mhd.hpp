@@ -145,8 +145,13 @@ Effect<Dim> ideal_mhd() {
                              [divb_error](const BlockContext<Dim>& ctx, const FieldView& v) {
                                  return block_max(ctx, divb_error(v));
                              }});
-    e.outputs = {{"MagneticFluxDensities", F::B_over_rho, F::density},
-                 {"MagneticDivergences", F::div_B}};
+    namespace dim = physics::dimensions;
+    e.outputs = {{"MagneticFluxDensities", F::B_over_rho, dim::magnetic_field,
+                  "Magnetic fields B of the particles, in units where the magnetic pressure is "
+                  "B^2 / 2 (Gaussian B / sqrt(4 pi))",
+                  F::density},
+                 {"MagneticDivergences", F::div_B, dim::magnetic_divergence,
+                  "SPH estimates of div B of the particles"}};
     return e;
 }
 
@@ -235,7 +240,8 @@ Effect<Dim> resistivity(const ResistivitySwitch& sw, ResistiveSignal signal) {
                            }});
     }
     add_mean_and_max(e.diagnostics, "alpha_b", F::alpha_B);
-    e.outputs = {{"ResistivityParameters", F::alpha_B}};
+    e.outputs = {{"ResistivityParameters", F::alpha_B, physics::dimensions::none,
+                  "Artificial resistivity parameters alpha_B of the particles"}};
     e.scheme = {{"Resistivity switch", switch_name(sw)}};
     return e;
 }
@@ -326,7 +332,8 @@ Effect<Dim> divergence_cleaning(double sigma, double clean_factor, double couran
                                      return 0.5 * m[i] * psi[i] * psi[i] / rho[i];
                                  });
                              }});
-    e.outputs = {{"DednerScalarsOverCleaningSpeeds", F::psi_ch}};
+    e.outputs = {{"DednerScalarsOverCleaningSpeeds", F::psi_ch, physics::dimensions::magnetic_field,
+                  "Divergence-cleaning scalars psi / c_h of the particles (Tricco & Price 2012)"}};
     e.scheme = {{"Cleaning sigma", std::to_string(sigma)},
                 {"Cleaning speed factor", std::to_string(clean_factor)}};
     return e;

@@ -190,7 +190,8 @@ Effect<Dim> viscosity(const ViscositySwitch& sw, const AnyKernel& kernel, double
         },
         sw);
     add_mean_and_max(e.diagnostics, "alpha", F::alpha_visc);
-    e.outputs = {{"ViscosityParameters", F::alpha_visc}};
+    e.outputs = {{"ViscosityParameters", F::alpha_visc, physics::dimensions::none,
+                  "Artificial viscosity parameters alpha of the particles"}};
     e.scheme = {{"Viscosity switch", switch_name(sw)}};
     return e;
 }

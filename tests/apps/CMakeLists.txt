@@ -1,5 +1,5 @@
 spmhd_test(test_apps test_sod.cpp test_brio_wu.cpp test_orszag_tang.cpp test_alfven_wave.cpp test_ryu_jones.cpp
-           test_kelvin_helmholtz.cpp test_config_check.cpp test_turbulence.cpp)
+           test_kelvin_helmholtz.cpp test_config_check.cpp test_turbulence.cpp test_driver.cpp)
 target_link_libraries(test_apps PRIVATE spmhd_brio_wu spmhd_orszag_tang spmhd_alfven spmhd_ryu_jones
                       spmhd_kelvin_helmholtz spmhd_turbulence)
 
@@ -61,6 +61,24 @@ add_test(NAME restart_bitwise
                  ${PROJECT_SOURCE_DIR}/scripts/compare_checkpoints.py
                  ${CMAKE_CURRENT_BINARY_DIR}/restart)
 set_tests_properties(restart_bitwise PROPERTIES TIMEOUT 600)
+
+# Runs never lose a user's files (issue 28): folder locks against a second
+# run, --overwrite limited to the manifest, inputs never removed, moved and
+# copied folders restart where they lie, other apps' configs refused.
+add_test(NAME run_folders
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_run_folders.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 ${PROJECT_SOURCE_DIR}/scripts/compare_checkpoints.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/run-folders)
+set_tests_properties(run_folders PROPERTIES TIMEOUT 300)
+
+# Checkpoints with a flipped byte: each dataset in turn refused by name, and
+# 200 random flips each refused or harmless (the same bits); sph-run --ics
+# checks snapshots the same way. Exits 77 without h5py.
+add_test(NAME checkpoint_integrity
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_checkpoint_integrity.py
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR}/scripts/compare_checkpoints.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/checkpoint-integrity 200)
+set_tests_properties(checkpoint_integrity PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # sph-turbulence's plots: scripts/plot_turbulence.py's SPH projection conserves
 # mass and renders a lattice flat and a sinusoidal B_x with the kernel's known

@@ -101,11 +101,12 @@ out=$("$bin/sph-sod" --n 201 "${quiet[@]}" --out "$d" --overwrite 2>&1); rc=$?
   || fail "a run refused as bad input changed the folder it was refused for"
 "$bin/sph-sod" --n 104 "${quiet[@]}" --out "$work/fresh-bad" --alpha nan > /dev/null 2>&1
 [ -e "$work/fresh-bad" ] && fail "a run refused as bad input created its --out folder"
-# --overwrite replaces the old run's files, and a killed writer's temporary goes.
+# --overwrite replaces the old run's files, keeps a file no run wrote, and a
+# killed writer's temporary of a run file goes.
 touch "$d/snapshot_0099.hdf5" "$d/energy.csv.tmp.999999" "$d/notes.txt"
 "$bin/sph-sod" --n 104 --t-end 0.01 --dt-out 0.01 "${quiet[@]}" --out "$d" --overwrite > /dev/null 2>&1 \
   || fail "--overwrite run failed"
-[ -e "$d/snapshot_0099.hdf5" ] && fail "--overwrite left the old run's snapshot_0099.hdf5"
+[ -e "$d/snapshot_0099.hdf5" ] || fail "--overwrite removed snapshot_0099.hdf5, which no run wrote"
 [ -e "$d/energy.csv.tmp.999999" ] && fail "a stale temporary file was not removed"
 [ -e "$d/notes.txt" ] || fail "--overwrite removed a file that is not the run's (notes.txt)"
 grep -q "^n=104" "$d/config.toml" || fail "--overwrite did not write the new config.toml"

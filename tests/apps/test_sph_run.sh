@@ -179,5 +179,52 @@ PY
   > "$work/ot-hydro.log" 2>&1 || fail "hydro sph-run on the Orszag-Tang snapshot failed: $(cat "$work/ot-hydro.log")"
 grep -q "without --mhd it is ignored" "$work/ot-hydro.log" || fail "no note that B is ignored"
 
+# ---- ids from 2^63 up, and positions inside [0, BoxSize) -------------------
+# A lattice at rest from x = 0: round-off gives some particles tiny negative
+# velocities, and lo - 1e-17 + L used to round to x = L, outside the box.
+"$py" - "$good" "$work/ids.hdf5" "$work/lattice.hdf5" <<'PY' || fail "could not build the id and lattice files"
+import shutil, sys
+import h5py, numpy as np
+good, ids, lattice = sys.argv[1:4]
+shutil.copy(good, ids)
+with h5py.File(ids, "r+") as f:
+    n = f["PartType0/ParticleIDs"].shape[0]
+    del f["PartType0/ParticleIDs"]
+    f["PartType0/ParticleIDs"] = np.uint64(2**63) + np.arange(n, dtype=np.uint64)[::-1]
+side = 32
+x, y = np.meshgrid(np.arange(side) / side, np.arange(side) / side, indexing="ij")
+with h5py.File(lattice, "w") as f:
+    h = f.create_group("Header")
+    h.attrs["BoxSize"] = np.array([1.0, 1.0, 1.0])
+    h.attrs["Dimension"] = np.array([2], dtype=np.int32)
+    f.create_group("RuntimePars").attrs["PeriodicBoundariesOn"] = np.array([1], dtype=np.int32)
+    g = f.create_group("PartType0")
+    n = side * side
+    g["Coordinates"] = np.stack([x.ravel(), y.ravel(), np.zeros(n)], axis=1)
+    g["Velocities"] = np.zeros((n, 3))
+    g["Masses"] = np.full(n, 1.0 / n)
+    g["InternalEnergies"] = np.full(n, 1.5)
+PY
+"$run" --ics "$work/ids.hdf5" --gamma 1.4 "${sod_flags[@]}" --out "$work/ids-run" > "$work/ids.log" 2>&1 \
+  || fail "ParticleIDs from 2^63 up were refused: $(tail -3 "$work/ids.log")"
+"$run" --ics "$work/lattice.hdf5" --gamma 1.4 --t-end 0.2 --dt-out 0.02 --no-plot --quiet --threads 2 \
+  --out "$work/lattice-run" > "$work/lattice.log" 2>&1 || fail "the lattice run failed: $(tail -3 "$work/lattice.log")"
+"$py" - "$work" <<'PY' || fail "ids or positions are not what was given"
+import glob, sys
+import h5py, numpy as np
+w = sys.argv[1]
+with h5py.File(f"{w}/ids.hdf5") as f, h5py.File(f"{w}/ids-run/snapshot_0001.hdf5") as g:
+    a, b = f["PartType0/ParticleIDs"][...], g["PartType0/ParticleIDs"][...]
+    assert b.dtype == np.uint64 and sorted(a) == sorted(b), (b.dtype, b[:3])
+outside = 0
+for path in sorted(glob.glob(f"{w}/lattice-run/snapshot_*.hdf5")) + [f"{w}/lattice-run/checkpoint.hdf5"]:
+    with h5py.File(path) as f:
+        box = f["Header"].attrs["BoxSize"]
+        x = f["PartType0/Coordinates"][...]
+        outside += int(((x[:, :2] < 0) | (x[:, :2] >= box[:2])).sum())
+print(f"lattice at rest: {outside} coordinates outside [0, BoxSize) in 11 snapshots and the checkpoint")
+assert outside == 0
+PY
+
 echo "messages:"; cat "$work/messages.txt" 2>/dev/null
 if [ $failures -eq 0 ]; then echo "test_sph_run: all checks passed"; else echo "test_sph_run: $failures failures"; exit 1; fi

@@ -292,7 +292,7 @@ TEST(Neighbours, RejectsPeriodicBoxSmallerThanTwiceTheSearchRadius) {
     const engine::Box<1> box{{0}, {1}, {true}};
     std::vector<double> x = {0.1, 0.5}, r = {0.6, 0.6};
     EXPECT_THROW(engine::NeighbourSearch<1>(box).build({x.data()}, r.data(), 2),
-                 std::runtime_error);
+                 engine::SupportExceedsBox);
 }
 
 TEST(Neighbours, FiftySevenOnACubicLatticeWithTheCubicKernel) {

@@ -36,7 +36,7 @@ TEST(ClosestPair, LatticeSpacingIsOneLocalSpacing) {
     const auto c = engine::closest_pair(sim);
     // h / hfact is the spacing to the lattice sum's error (about 1e-4 here).
     EXPECT_NEAR(c.ratio, 1.0, 1e-3);
-    EXPECT_GE(c.id_a, 0);
+    EXPECT_TRUE(c.found());
     EXPECT_LT(c.id_a, c.id_b);
 }
 

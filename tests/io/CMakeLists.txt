@@ -6,6 +6,10 @@ add_executable(test_snapshot test_snapshot.cpp)
 target_link_libraries(test_snapshot PRIVATE spmhd_io GTest::gtest_main)
 gtest_discover_tests(test_snapshot)
 
+add_executable(test_output_folder test_output_folder.cpp)
+target_link_libraries(test_output_folder PRIVATE spmhd_io GTest::gtest_main)
+gtest_discover_tests(test_output_folder)
+
 add_executable(make_test_snapshot make_test_snapshot.cpp)
 target_link_libraries(make_test_snapshot PRIVATE spmhd_io)
 
@@ -30,3 +34,11 @@ add_test(NAME yt_projection_flat
                  ${CMAKE_CURRENT_BINARY_DIR}/yt_projection
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(yt_projection_flat PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+
+# SWIFT's unit metadata on every dataset of a 1D and a 2D MHD snapshot, as
+# swiftsimio reads it (and swiftsimio itself where SWIFTSIMIO_PATH names it).
+add_test(NAME swift_unit_metadata
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_swift_units.py
+                 $<TARGET_FILE:sph-sod> $<TARGET_FILE:sph-orszag-tang>
+                 ${CMAKE_CURRENT_BINARY_DIR}/swift-units)
+set_tests_properties(swift_unit_metadata PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -133,7 +133,7 @@ TEST_F(SnapshotTest, RoundTrip) {
 
     EXPECT_EQ(io::read_dataset(path, "Coordinates"), snap.datasets[0].values);
     EXPECT_EQ(io::read_dataset(path, "Densities"), snap.datasets[2].values);
-    EXPECT_EQ(io::read_ids(path, "ParticleIDs"), (std::vector<std::int64_t>{10, 20, 30, 40}));
+    EXPECT_EQ(io::read_ids(path, "ParticleIDs"), (std::vector<std::uint64_t>{10, 20, 30, 40}));
     EXPECT_DOUBLE_EQ(io::read_header_double(path, "Time"), 0.125);
     EXPECT_DOUBLE_EQ(io::read_header_double(path, "BoxSize"), 1.0);
     EXPECT_DOUBLE_EQ(io::read_header_double(path, "NumPart_Total"), 4.0);
@@ -330,4 +330,155 @@ TEST(AtomicFile, TemporaryPathIsInSameFolder) {
     const std::string tmp = io::temporary_path_for("/a/b/c.hdf5");
     EXPECT_EQ(fs::path(tmp).parent_path(), fs::path("/a/b"));
     EXPECT_NE(tmp, "/a/b/c.hdf5");
+}
+
+// ---- checksums (issue 28) ----------------------------------------------------
+
+namespace {
+// The byte offset of a dataset's (single) chunk, from HDF5 itself.
+haddr_t chunk_offset(const std::string& path, const std::string& dataset) {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t set = H5Dopen2(file, dataset.c_str(), H5P_DEFAULT);
+    const hid_t space = H5Dget_space(set);
+    hsize_t offset[2] = {0, 0};
+    unsigned mask = 0;
+    haddr_t address = HADDR_UNDEF;
+    hsize_t size = 0;
+    H5Dget_chunk_info(set, space, 0, offset, &mask, &address, &size);
+    H5Sclose(space);
+    H5Dclose(set);
+    H5Fclose(file);
+    return address;
+}
+
+void flip_byte(const std::string& path, std::size_t offset) {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(offset));
+    char c = 0;
+    f.get(c);
+    f.seekp(static_cast<std::streamoff>(offset));
+    f.put(static_cast<char>(c ^ 0x04));
+}
+} // namespace
+
+TEST_F(SnapshotTest, EveryDatasetCarriesAChecksumThatVerifies) {
+    auto snap = small_snapshot();
+    io::Group g;
+    g.name = "Checkpoint";
+    g.datasets.push_back({"time", 1, {0.5}});
+    g.texts["config"] = "n = 4";
+    snap.groups.push_back(g);
+    const std::string path = file("snap.hdf5");
+    io::write_snapshot(path, snap);
+    const auto report = io::verify_checksums(path);
+    // 5 particle datasets + yt's SmoothingLength + 2 in the group (hard links are one object,
+    // visited under each name).
+    EXPECT_GE(report.verified, 8u);
+    EXPECT_TRUE(report.unprotected.empty());
+}
+
+TEST_F(SnapshotTest, AFlippedByteInADatasetIsFoundAndNamed) {
+    for (const std::string dataset :
+         {"PartType0/Coordinates", "PartType0/ParticleIDs", "Checkpoint/config"}) {
+        auto snap = small_snapshot();
+        io::Group g;
+        g.name = "Checkpoint";
+        g.texts["config"] = "n = 4";
+        snap.groups.push_back(g);
+        const std::string path = file("flip.hdf5");
+        io::write_snapshot(path, snap);
+        flip_byte(path, chunk_offset(path, dataset) + 2);
+        try {
+            io::verify_checksums(path);
+            ADD_FAILURE() << "a flipped byte in " << dataset << " was not found";
+        } catch (const io::CorruptFile& e) {
+            EXPECT_EQ(e.object, "dataset " + dataset);
+            EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST_F(SnapshotTest, AFlippedByteInMetadataIsFound) {
+    const std::string path = file("meta.hdf5");
+    io::write_snapshot(path, small_snapshot());
+    const auto size = fs::file_size(path);
+    // Every byte of the first object header after the superblock (the root group's).
+    for (std::size_t offset = 48; offset < 64 && offset < size; ++offset) {
+        io::write_snapshot(path, small_snapshot());
+        flip_byte(path, offset);
+        EXPECT_THROW(io::verify_checksums(path), io::CorruptFile) << "byte " << offset;
+    }
+}
+
+TEST_F(SnapshotTest, SuperblockChecksumMatchesHdf5s) {
+    // A file HDF5 writes to disk itself carries a correct superblock checksum;
+    // ours must reproduce it (it repairs the one H5Fget_file_image leaves stale).
+    const std::string path = file("disk.hdf5");
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Gclose(H5Gcreate2(f, "g", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Fclose(f);
+    H5Pclose(fapl);
+    std::ifstream in(path, std::ios::binary);
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), {});
+    ASSERT_GE(bytes.size(), 48u);
+    ASSERT_EQ(bytes[8], 3); // superblock version 3
+    const std::uint32_t stored =
+        bytes[44] | bytes[45] << 8 | bytes[46] << 16 | static_cast<std::uint32_t>(bytes[47]) << 24;
+    EXPECT_EQ(io::hdf5_metadata_checksum(bytes.data(), 44), stored);
+    EXPECT_NE(io::hdf5_metadata_checksum(bytes.data(), 43), stored);
+    // And the files we write open in HDF5 (the image's checksum is right).
+    const std::string ours = file("ours.hdf5");
+    io::write_snapshot(ours, small_snapshot());
+    EXPECT_TRUE(io::is_hdf5_file(ours));
+    EXPECT_EQ(io::read_dataset(ours, "Densities"), (std::vector<double>{1, 2, 3, 4}));
+}
+
+TEST_F(SnapshotTest, ParticleIdsAreUnsignedFromTwoToTheSixtyThreeUp) {
+    const std::uint64_t top = std::uint64_t{1} << 63;
+    io::SnapshotData snap;
+    snap.add("Coordinates", 3, std::vector<double>(6, 0.5));
+    snap.add_particle_ids("ParticleIDs", {top, top + 1});
+    const std::string path = file("ids.hdf5");
+    io::write_snapshot(path, snap);
+    EXPECT_EQ(io::read_ids(path, "ParticleIDs"), (std::vector<std::uint64_t>{top, top + 1}));
+    // Signed ids read back as they are; negative ones are refused, naming the particle.
+    io::SnapshotData signed_ids;
+    signed_ids.add("Coordinates", 3, std::vector<double>(6, 0.5));
+    signed_ids.add_ids("ParticleIDs", {7, -3});
+    io::write_snapshot(path, signed_ids);
+    try {
+        io::read_ids(path, "ParticleIDs");
+        ADD_FAILURE() << "a negative id was read";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("particle 1 has the negative id -3"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST_F(SnapshotTest, DatasetsCarrySwiftUnitAttributes) {
+    io::SnapshotData snap;
+    snap.add("Coordinates", 3, std::vector<double>(6, 0.5),
+             io::Units{.length = 1, .description = "Positions"});
+    snap.add("MagneticFluxDensities", 3, std::vector<double>(6, 0.5),
+             io::Units{.mass = 0.5, .length = -0.5, .time = -1, .description = "B"});
+    const std::string path = file("units.hdf5");
+    io::write_snapshot(path, snap);
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    auto exponent = [&](const char* dataset, const char* name) {
+        const hid_t a = H5Aopen_by_name(f, dataset, name, H5P_DEFAULT, H5P_DEFAULT);
+        float value = -99;
+        H5Aread(a, H5T_NATIVE_FLOAT, &value);
+        H5Aclose(a);
+        return value;
+    };
+    EXPECT_EQ(exponent("PartType0/Coordinates", "U_L exponent"), 1.0f);
+    EXPECT_EQ(exponent("PartType0/Coordinates", "U_t exponent"), 0.0f);
+    EXPECT_EQ(exponent("PartType0/MagneticFluxDensities", "U_M exponent"), 0.5f);
+    EXPECT_EQ(exponent("PartType0/MagneticFluxDensities", "U_L exponent"), -0.5f);
+    EXPECT_EQ(exponent("PartType0/MagneticFluxDensities", "U_t exponent"), -1.0f);
+    EXPECT_EQ(exponent("PartType0/MagneticFluxDensities", "U_I exponent"), 0.0f);
+    H5Fclose(f);
 }
