@@ -1,4 +1,4 @@
-// A scene: what a problem needs from the engine (DESIGN section 6).
+// A scene: what a problem needs from the engine (docs/design.md section 6).
 //
 //   engine::Scene<1> scene;
 //   scene.box = {{-0.5}, {1.5}, {true}};

@@ -1,4 +1,4 @@
-// The shared neighbour passes that every effect feeds (DESIGN section 6):
+// The shared neighbour passes that every effect feeds (docs/design.md section 6):
 // the density and grad-h solve, the gradient walk and the force walk. Each is
 // a plain loop over a block's active particles calling per-particle physics;
 // effects add their terms through the declarations of physics/effect.hpp.

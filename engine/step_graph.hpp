@@ -1,4 +1,4 @@
-// The timestep as a oneTBB flow graph over particle blocks (DESIGN section 3).
+// The timestep as a oneTBB flow graph over particle blocks (docs/design.md section 3).
 //
 // A stage is described once: its name, the fields it reads from its own
 // particles and from its halo (the blocks holding its neighbours), the fields

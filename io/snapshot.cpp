@@ -10,6 +10,16 @@
 #include <stdexcept>
 #include <utility>
 
+#if defined(__SANITIZE_ADDRESS__)
+// HDF5 1.10 leaks some of its own metadata-cache allocations when it reads a
+// file whose metadata fails its checksum (a refused corrupt checkpoint, as
+// tests/apps/test_checkpoint_integrity.py does by design), and cannot free
+// them at exit either. They are HDF5's, not ours, so LeakSanitizer ignores
+// leaks allocated inside libhdf5; our handles are closed by RAII (Handle).
+// Defined here, in a file every HDF5 user links, so that the linker keeps it.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5\n"; }
+#endif
+
 namespace io {
 
 std::size_t SnapshotData::particle_count() const {

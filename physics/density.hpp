@@ -1,6 +1,6 @@
 // Density and smoothing length by Newton-Raphson on
 // f(h) = m (hfact/h)^d - rho_sum(h), with a bisection fallback, and the grad-h
-// term Omega = 1 - (dh/drho) sum_b m_b dW_ab/dh (DESIGN section 4).
+// term Omega = 1 - (dh/drho) sum_b m_b dW_ab/dh (docs/design.md section 4).
 //
 //   auto r = physics::solve_density<3, physics::CubicSpline>(
 //       i, neighbours, n_neigh, in, h_guess, params, r2_scratch);

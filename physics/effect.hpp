@@ -1,6 +1,6 @@
 // How a physics effect is declared: the fields it owns, its share of each
 // shared stage of the step, its evolved variables, diagnostics, snapshot
-// fields and timestep limits (DESIGN section 6). The engine derives
+// fields and timestep limits (docs/design.md section 6). The engine derives
 // allocation, graph nodes and edges, NaN checks, the integrator's variable
 // list, energy.csv columns and snapshot export from these declarations alone.
 //
@@ -32,7 +32,7 @@
 
 namespace physics {
 
-// The shared stages of a step, in graph order (DESIGN section 3).
+// The shared stages of a step, in graph order (docs/design.md section 3).
 enum class Stage : int {
     prepare,         // once per step, serially, before the graph: effect state (a driving pattern)
     external,        // per block, needing only positions and time: runs beside the density solve

@@ -1,6 +1,6 @@
 // Hydrodynamic derivatives in gather form: velocity gradients, and the
 // momentum and energy equations with artificial viscosity and conductivity
-// (Monaghan 1997 signal-velocity form; Price 2008 conductivity). DESIGN
+// (Monaghan 1997 signal-velocity form; Price 2008 conductivity). docs/design.md
 // section 4. Each function computes particle i's outputs from its neighbour
 // list and read-only fields; it knows nothing about threads or blocks.
 //
@@ -136,7 +136,7 @@ struct HydroForce {
         0; // rho_a sum_b m_b [B_a F_a/(Omega_a rho_a^2) + B_b F_b/(Omega_b rho_b^2)].rhat
 };
 
-// Momentum and energy equations, each side with its own h, Omega (DESIGN
+// Momentum and energy equations, each side with its own h, Omega (docs/design.md
 // section 4; Price 2012, JCP 231, 759):
 //   dv_a/dt = -sum_b m_b [P*_a/(Omega_a rho_a^2) F_a + P*_b/(Omega_b rho_b^2) F_b] rhat
 //             + sum_b m_b [B_a (B_a.rhat) F_a/(Omega_a rho_a^2) + B_b (B_b.rhat) F_b/(Omega_b

@@ -1,4 +1,4 @@
-// Magnetic field gradients and the per-particle MHD helpers (DESIGN section 4,
+// Magnetic field gradients and the per-particle MHD helpers (docs/design.md section 4,
 // code units with magnetic pressure B^2/2, v_A^2 = B^2/rho).
 //
 //   physics::MhdInputs mhd{...};

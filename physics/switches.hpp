@@ -1,6 +1,6 @@
 // Dissipation switches: per-particle rules that set the artificial viscosity
 // alpha and conductivity alpha_u from the gradient stage's estimates
-// (DESIGN section 4, switch table). Each rule is a pure function of one
+// (docs/design.md section 4, switch table). Each rule is a pure function of one
 // particle's values; the engine's switch stage loops over particles.
 //
 //   double a = physics::mm97_alpha(a_old, dt, h, div_v, v_sig, {0.1, 1.0, 0.1});

@@ -1,4 +1,4 @@
-// Stochastic turbulence forcing (Federrath et al. 2010, A&A 512, A81; DESIGN
+// Stochastic turbulence forcing (Federrath et al. 2010, A&A 512, A81; docs/design.md
 // section 4): one Ornstein-Uhlenbeck process per Fourier mode with
 // k_min <= |k| L / 2 pi <= k_max in a periodic cube of side L, a parabolic
 // amplitude peaking between the two, and the projection

@@ -1,4 +1,4 @@
-// Circularly polarised Alfven wave (Toth 2000; REFERENCES.md): rho = 1,
+// Circularly polarised Alfven wave (Toth 2000; docs/references.md): rho = 1,
 // P = 0.1, gamma = 5/3, B_par = 1, v_par = 0, v_perp = B_perp = 0.1 sin(2 pi x_par),
 // v_z = B_z = 0.1 cos(2 pi x_par): lambda = 1, v_A = 1, period 1. With
 // v_perp = +B_perp the wave travels towards -x_par, so the exact solution at
@@ -31,7 +31,7 @@ struct WaveErrors {
 template <int Dim>
 WaveErrors l1_errors(const engine::Simulation<Dim>& sim);
 
-// h k dB / |B|: what the Tricco-Price switch should read on the wave (REFERENCES.md).
+// h k dB / |B|: what the Tricco-Price switch should read on the wave (docs/references.md).
 double expected_tp13_alpha(double h);
 
 } // namespace apps::alfven

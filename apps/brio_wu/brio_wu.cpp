@@ -16,7 +16,7 @@ TubeConfig config() {
 
 std::vector<PlateauCheck> plateau_checks() {
     // Windows sit inside each plateau, a few smoothing lengths from its edges
-    // (REFERENCES.md: fast rarefaction -0.18..-0.08, compound wave ~-0.03,
+    // (docs/references.md: fast rarefaction -0.18..-0.08, compound wave ~-0.03,
     // contact 0.06, slow shock 0.147, right fast rarefaction beyond ~0.28).
     return {
         {"rho after fast rarefaction", Field::density, 0, -0.075, -0.045, 0.676},

@@ -1,4 +1,4 @@
-// Brio & Wu (1988) MHD shock tube (REFERENCES.md): gamma = 2, B_x = 0.75,
+// Brio & Wu (1988) MHD shock tube (docs/references.md): gamma = 2, B_x = 0.75,
 // left (rho, P, B_y) = (1, 1, 1), right (0.125, 0.1, -1), t = 0.1.
 #pragma once
 
@@ -12,7 +12,7 @@ namespace apps::brio_wu {
 TubeConfig config();
 
 // Reference plateau states at t = 0.1 read off published solutions
-// (REFERENCES.md), and the x window where each is measured.
+// (docs/references.md), and the x window where each is measured.
 struct PlateauCheck {
     std::string name;
     engine::Field field;

@@ -1,4 +1,4 @@
-// A static overdense sphere in pressure equilibrium (REFERENCES.md,
+// A static overdense sphere in pressure equilibrium (docs/references.md,
 // "Stability cases", density contrast): a sphere of radius 0.1 and density
 // `contrast` (1000 by default) at rest in a rho = 1 periodic unit box, P = 1
 // everywhere, gamma = 5/3, equal masses (the sphere's lattice is contrast^(1/3)

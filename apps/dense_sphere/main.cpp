@@ -1,5 +1,5 @@
 // sph-dense-sphere: a static sphere 1000 times denser than its surroundings,
-// in pressure equilibrium (REFERENCES.md, "Stability cases", density
+// in pressure equilibrium (docs/references.md, "Stability cases", density
 // contrast): the h iteration across the jump, the neighbour-count range,
 // and whether pressure equilibrium is kept.
 //
@@ -18,7 +18,7 @@ namespace sphere = apps::dense_sphere;
 
 int main(int argc, char** argv) {
     CLI::App app{"sph-dense-sphere: a static 1000:1 overdense sphere in pressure equilibrium in a "
-                 "periodic box (REFERENCES.md)"};
+                 "periodic box (docs/references.md)"};
     apps::CommonOptions opt;
     opt.n = 16;
     opt.t_end = 0.5;

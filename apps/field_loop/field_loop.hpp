@@ -1,4 +1,4 @@
-// Field-loop advection in 2D (Gardiner & Stone 2005; REFERENCES.md,
+// Field-loop advection in 2D (Gardiner & Stone 2005; docs/references.md,
 // "Stability cases"): a weak loop of field, |B| = A0 = 1e-3 for r < R = 0.3
 // and exactly 0 outside, carried by a uniform flow v = (2, 1) through the
 // periodic box [-1, 1] x [-0.5, 0.5] (one crossing per unit time), rho = 1,

@@ -1,6 +1,6 @@
 // sph-field-loop: field-loop advection in 2D (Gardiner & Stone 2005): the
 // magnetic energy kept after two crossings, for each resistivity switch
-// (REFERENCES.md, "Stability cases").
+// (docs/references.md, "Stability cases").
 //
 //   sph-field-loop --out out/field-loop                     # 128 x 64, t = 2, tp13
 //   sph-field-loop --resistivity-switch const --alpha-b 1   # against a constant alpha_B
@@ -16,8 +16,9 @@ namespace loop = apps::field_loop;
 }
 
 int main(int argc, char** argv) {
-    CLI::App app{"sph-field-loop: 2D field-loop advection (Gardiner & Stone 2005; REFERENCES.md): "
-                 "|B| = 1e-3 inside, exactly 0 outside, two crossings by t = 2"};
+    CLI::App app{
+        "sph-field-loop: 2D field-loop advection (Gardiner & Stone 2005; docs/references.md): "
+        "|B| = 1e-3 inside, exactly 0 outside, two crossings by t = 2"};
     apps::CommonOptions opt;
     opt.n = 64;
     opt.t_end = 2.0;

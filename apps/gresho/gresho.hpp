@@ -1,4 +1,4 @@
-// The Gresho-Chan vortex in 2D (REFERENCES.md, "Stability cases"): a
+// The Gresho-Chan vortex in 2D (docs/references.md, "Stability cases"): a
 // stationary vortex in which pressure balances the centrifugal force, so any
 // change of v_phi is numerical: the viscosity a switch fails to turn off, and
 // the noise of a disordering lattice. rho = 1, gamma = 5/3, periodic unit box.

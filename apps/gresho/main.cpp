@@ -1,5 +1,5 @@
 // sph-gresho: the Gresho-Chan vortex in 2D, L1 of v_phi against the
-// stationary profile (REFERENCES.md, "Stability cases"); compare the
+// stationary profile (docs/references.md, "Stability cases"); compare the
 // viscosity switches with --viscosity-switch.
 //
 //   sph-gresho --out out/gresho                      # 64^2, t = 1
@@ -16,7 +16,7 @@ namespace gresho = apps::gresho;
 
 int main(int argc, char** argv) {
     CLI::App app{"sph-gresho: 2D Gresho-Chan vortex, L1 of v_phi against the stationary profile "
-                 "(REFERENCES.md)"};
+                 "(docs/references.md)"};
     apps::CommonOptions opt;
     opt.n = 64;
     opt.t_end = 1.0;

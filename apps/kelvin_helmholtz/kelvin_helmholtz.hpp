@@ -1,4 +1,4 @@
-// Kelvin-Helmholtz instability in 2D (McNally, Lyra & Passy 2012, REFERENCES.md):
+// Kelvin-Helmholtz instability in 2D (McNally, Lyra & Passy 2012, docs/references.md):
 // unit periodic box [0, 1)^2, gamma = 5/3, P = 2.5, a dense (rho2 = 2) band
 // moving at U2 = -0.5 in 1/4 < y < 3/4 between rho1 = 1 layers at U1 = +0.5,
 // the interfaces smoothed over L = 0.025, seeded with v_y = 0.01 sin(4 pi x).

@@ -48,7 +48,7 @@ double interpolate(const std::vector<std::pair<double, double>>& history, double
 
 int main(int argc, char** argv) {
     CLI::App app{"sph-kelvin-helmholtz: 2D Kelvin-Helmholtz instability (McNally, Lyra & Passy "
-                 "2012; REFERENCES.md), t = 2"};
+                 "2012; docs/references.md), t = 2"};
     apps::CommonOptions opt;
     opt.n = 64;
     opt.t_end = 2.0;

@@ -1,6 +1,6 @@
 // sph-mhd-blast: the 2D MHD blast wave at low plasma beta (Londrillo & Del
 // Zanna 2000), with and without the Borve tensile-instability correction
-// (REFERENCES.md, "Stability cases").
+// (docs/references.md, "Stability cases").
 //
 //   sph-mhd-blast --out out/mhd-blast                         # beta 0.02, 64^2, t = 0.02
 //   sph-mhd-blast --plasma-beta 2e-4 --t-end 0.002            # B0 = 100
@@ -19,7 +19,7 @@ namespace blast = apps::mhd_blast;
 
 int main(int argc, char** argv) {
     CLI::App app{"sph-mhd-blast: 2D MHD blast wave at low plasma beta (Londrillo & Del Zanna "
-                 "2000; REFERENCES.md)"};
+                 "2000; docs/references.md)"};
     apps::CommonOptions opt;
     opt.n = 64;
     opt.t_end = 0.02;

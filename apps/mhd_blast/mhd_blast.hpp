@@ -1,5 +1,5 @@
 // The 2D MHD blast wave (Londrillo & Del Zanna 2000; Stone et al. 2008;
-// REFERENCES.md, "Stability cases"): an over-pressured disc in a uniform
+// docs/references.md, "Stability cases"): an over-pressured disc in a uniform
 // oblique field, the low-beta case where SPMHD's negative stresses and the
 // tensile instability appear. Set-up (Londrillo & Del Zanna's): periodic box
 // [-0.5, 0.5)^2, rho = 1, gamma = 1.4, P = 1 outside and P = 100 inside

@@ -1,6 +1,6 @@
 // sph-noh: the Noh (1987) implosion in 2D: post-shock density against the
 // exact 16, the shock at t/3, and the wall-heating dip at the centre
-// (REFERENCES.md, "Stability cases").
+// (docs/references.md, "Stability cases").
 //
 //   sph-noh --out out/noh                        # 50 per unit length (~7,800 particles), t = 0.6
 //   sph-noh --n 200 --viscosity-switch cd10      # the larger variant
@@ -19,7 +19,7 @@ namespace noh = apps::noh;
 
 int main(int argc, char** argv) {
     CLI::App app{"sph-noh: 2D Noh implosion against the exact solution (post-shock density 16, "
-                 "shock speed 1/3; REFERENCES.md)"};
+                 "shock speed 1/3; docs/references.md)"};
     apps::CommonOptions opt;
     opt.n = 50;
     opt.t_end = 0.6;

@@ -1,4 +1,4 @@
-// The Noh (1987) implosion in 2D (REFERENCES.md, "Stability cases"): a cold
+// The Noh (1987) implosion in 2D (docs/references.md, "Stability cases"): a cold
 // disc of unit density flowing in at unit speed, v = -r_hat, gamma = 5/3.
 // A shock moves out at 1/3; behind it the gas is at rest at density
 // rho0 ((gamma + 1) / (gamma - 1))^2 = 16, ahead of it the infall compresses

@@ -9,7 +9,7 @@
 #include <cstdio>
 
 int main(int argc, char** argv) {
-    CLI::App app{"sph-orszag-tang: 2D Orszag-Tang vortex (REFERENCES.md), t = 1"};
+    CLI::App app{"sph-orszag-tang: 2D Orszag-Tang vortex (docs/references.md), t = 1"};
     apps::CommonOptions opt;
     opt.n = 128;
     opt.t_end = 1.0;

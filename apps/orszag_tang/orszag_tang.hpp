@@ -1,4 +1,4 @@
-// Orszag-Tang vortex in 2D (REFERENCES.md): gamma = 5/3, B0 = 1/sqrt(4 pi),
+// Orszag-Tang vortex in 2D (docs/references.md): gamma = 5/3, B0 = 1/sqrt(4 pi),
 // rho0 = 25/(36 pi), P0 = 5/(12 pi), periodic box [-0.5, 0.5]^2,
 // v = (-sin 2 pi y, sin 2 pi x), B = B0 (-sin 2 pi y, sin 4 pi x) with x, y
 // measured from the box corner.
@@ -14,7 +14,7 @@ engine::Box<2> box();
 // n x n particles on a square lattice (equal masses, uniform density).
 engine::Particles<2> make_vortex(int n, double hfact);
 
-// Initial energies per unit area from the analytic fields (REFERENCES.md).
+// Initial energies per unit area from the analytic fields (docs/references.md).
 struct Energies {
     double kinetic, magnetic, thermal;
 };

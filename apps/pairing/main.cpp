@@ -1,6 +1,6 @@
 // sph-pairing: the pairing test (Dehnen & Aly 2012): a perturbed lattice at
 // rest; at high neighbour number the cubic spline pairs, Wendland kernels
-// must not (REFERENCES.md, "Stability cases").
+// must not (docs/references.md, "Stability cases").
 //
 //   sph-pairing --kernel cubic --hfact 1.5           # ~113 neighbours: pairs
 //   sph-pairing --kernel wendland-c4 --hfact 1.5     # the same neighbour number: no pairs
@@ -19,7 +19,7 @@ namespace pairing = apps::pairing;
 
 int main(int argc, char** argv) {
     CLI::App app{"sph-pairing: the pairing instability on a perturbed lattice at rest (Dehnen & "
-                 "Aly 2012; REFERENCES.md)"};
+                 "Aly 2012; docs/references.md)"};
     apps::CommonOptions opt;
     opt.n = 16;
     opt.t_end = 2.0;

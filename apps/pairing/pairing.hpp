@@ -1,4 +1,4 @@
-// The pairing test (Dehnen & Aly 2012; REFERENCES.md, "Stability cases"): a
+// The pairing test (Dehnen & Aly 2012; docs/references.md, "Stability cases"): a
 // uniform gas at rest on a perturbed cubic lattice, periodic unit box, rho = 1,
 // P = 1, gamma = 5/3. Beyond about 60 neighbours (hfact >~ 1.3) the cubic
 // spline's pairing instability makes particles clump in twos; the Wendland

@@ -1,5 +1,5 @@
 // sph-sedov: the Sedov-Taylor blast in 3D, shock radius and density profile
-// against the similarity solution (REFERENCES.md, "Stability cases").
+// against the similarity solution (docs/references.md, "Stability cases").
 //
 //   sph-sedov --n 32 --out out/sedov                 # 32^3, t = 0.05, about a minute
 //   sph-sedov --n 64 --viscosity-switch cd10         # the larger variant
@@ -19,7 +19,7 @@ namespace sedov = apps::sedov;
 
 int main(int argc, char** argv) {
     CLI::App app{"sph-sedov: 3D Sedov-Taylor blast against the similarity solution "
-                 "R = 1.1517 (E t^2 / rho0)^(1/5) (REFERENCES.md)"};
+                 "R = 1.1517 (E t^2 / rho0)^(1/5) (docs/references.md)"};
     apps::CommonOptions opt;
     opt.n = 32;
     opt.t_end = 0.05;

@@ -1,4 +1,4 @@
-// The Sedov-Taylor blast in 3D (REFERENCES.md, "Stability cases"): energy E
+// The Sedov-Taylor blast in 3D (docs/references.md, "Stability cases"): energy E
 // deposited with the kernel around the origin of a cold uniform gas in a
 // periodic unit box, gamma = 5/3. The shock follows the similarity solution
 // R(t) = xi0 (E t^2 / rho0)^(1/5), xi0 = 1.1517, with the strong-shock density
@@ -21,7 +21,7 @@ namespace apps::sedov {
 
 constexpr double gamma = 5.0 / 3.0;
 constexpr double rho0 = 1.0;
-constexpr double xi0 = 1.1517; // gamma = 5/3, 3D (REFERENCES.md)
+constexpr double xi0 = 1.1517; // gamma = 5/3, 3D (docs/references.md)
 constexpr double density_jump = (gamma + 1) / (gamma - 1);
 
 struct SedovConfig {

@@ -48,7 +48,7 @@ int run(const apps::CommonOptions& opt, const apps::sod::SodConfig& cfg,
 } // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"sph-sod: Sod shock tube against the exact Riemann solution (REFERENCES.md)"};
+    CLI::App app{"sph-sod: Sod shock tube against the exact Riemann solution (docs/references.md)"};
     apps::CommonOptions opt;
     opt.n = 800;
     opt.t_end = 0.2;
@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
         ->check(apps::int_range(1, 3))
         ->check(CLI::IsMember({1, 3}))
         ->capture_default_str();
-    app.add_option("--gamma", cfg.gamma, "adiabatic index (REFERENCES.md tabulates 1.4 and 5/3)")
+    app.add_option("--gamma", cfg.gamma,
+                   "adiabatic index (docs/references.md tabulates 1.4 and 5/3)")
         ->check(apps::finite_range(1, apps::no_limit, apps::open_low))
         ->capture_default_str();
     // Before any output is written: an n that does not fit the lattice, or a

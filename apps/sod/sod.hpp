@@ -1,4 +1,4 @@
-// Sod shock tube (REFERENCES.md): setup and diagnostics against the exact
+// Sod shock tube (docs/references.md): setup and diagnostics against the exact
 // Riemann solution, used by the sph-sod app and its tests.
 //
 // The 1D tube is the shared periodic tube of apps/common/tube.hpp on

@@ -1,5 +1,5 @@
 // Driven isothermal turbulence in a periodic unit cube (Price & Federrath
-// 2010; Tricco, Price & Federrath 2016; REFERENCES.md): rho0 = 1, c_s = 1,
+// 2010; Tricco, Price & Federrath 2016; docs/references.md): rho0 = 1, c_s = 1,
 // stochastic solenoidal driving at 1 <= |k| L / 2 pi <= 3 with correlation
 // time T = L / (2 M c_s), and in the magnetised runs a uniform seed field B_z.
 //

@@ -1,4 +1,4 @@
-// Turbulence driving as an effect (DESIGN section 4): the stochastic force
+// Turbulence driving as an effect (docs/design.md section 4): the stochastic force
 // field of physics/turbulence_forcing.hpp, evaluated at every particle's
 // predicted position beside the density solve, its mass-weighted mean removed
 // in one global node (so the total momentum stays zero to round-off), and

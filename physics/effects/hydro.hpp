@@ -70,7 +70,7 @@ Effect<Dim> hydro_core(TimestepFactors factors) {
                   "support radius)"},
                  {"Densities", F::density, dim::density, "SPH densities of the particles"},
                  {"Pressures", F::pressure, dim::pressure, "Pressures of the particles"}};
-    // Courant and force conditions in one sweep (DESIGN section 4).
+    // Courant and force conditions in one sweep (docs/design.md section 4).
     e.timestep_limits.push_back(
         {"courant and force",
          {{F::smoothing_length, F::vsig_max, F::acceleration}, {}, {}},

@@ -1,5 +1,5 @@
 // Circularly polarised Alfven wave: second-order convergence, Phantom's
-// published 3D error (REFERENCES.md), and the Tricco-Price switch reading
+// published 3D error (docs/references.md), and the Tricco-Price switch reading
 // h k dB / |B| on the smooth wave.
 #include "apps/alfven_wave/alfven_wave.hpp"
 
@@ -48,7 +48,7 @@ TEST(AlfvenWave, SecondOrderConvergenceIn2D) {
 }
 
 TEST(AlfvenWave, ThreeDimensionalErrorWithinTwiceThePublishedPhantomValue) {
-    // REFERENCES.md, Phantom 3D quintic at t = 1: L1 = 2.37e-2 at n_x = 32.
+    // docs/references.md, Phantom 3D quintic at t = 1: L1 = 2.37e-2 at n_x = 32.
     const auto e = after_one_period<3>(32, physics::QuinticSpline{});
     std::printf("3D Alfven wave n=32: L1(B_perp) %.3e (Phantom 2.37e-2)\n", e.l1_B);
     EXPECT_LT(e.l1_B, 2.0 * 2.37e-2);

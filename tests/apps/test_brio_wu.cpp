@@ -1,5 +1,5 @@
 // Brio & Wu (1988) at 800 particles in the left half against the plateau
-// states of REFERENCES.md (values read off reference solutions, ~3 %).
+// states of docs/references.md (values read off reference solutions, ~3 %).
 #include "apps/brio_wu/brio_wu.hpp"
 
 #include <gtest/gtest.h>

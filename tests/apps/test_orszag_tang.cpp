@@ -1,4 +1,4 @@
-// Orszag-Tang vortex: initial energies against REFERENCES.md, and a short
+// Orszag-Tang vortex: initial energies against docs/references.md, and a short
 // run that stays finite with cleaning keeping div B small.
 #include "apps/orszag_tang/orszag_tang.hpp"
 
@@ -45,7 +45,7 @@ TEST(OrszagTang, NoCleaningRunsNoCleaningAndTakesCourantSteps) {
 
 TEST(OrszagTang, InitialEnergiesMatchTheReference) {
     const auto e = apps::orszag_tang::analytic_initial_energies();
-    // REFERENCES.md: E_kin = 0.11052, E_mag = 0.039789, E_th = 0.19894.
+    // docs/references.md: E_kin = 0.11052, E_mag = 0.039789, E_th = 0.19894.
     EXPECT_NEAR(e.kinetic, 0.11052, 5e-6);
     EXPECT_NEAR(e.magnetic, 0.039789, 5e-7);
     EXPECT_NEAR(e.thermal, 0.19894, 5e-6);
@@ -78,7 +78,7 @@ TEST(OrszagTang, ShortRunStaysFiniteAndNearlyDivergenceFree) {
 
 namespace {
 
-// The seed's central comparison at 128^2 (REFERENCES.md): the Tricco-Price
+// The seed's central comparison at 128^2 (docs/references.md): the Tricco-Price
 // switch is less dissipative than alpha_B = 1, so it keeps more magnetic
 // energy; the run goes to t = 1 with total energy conserved to 1e-2.
 struct VortexRun {
@@ -114,7 +114,7 @@ TEST(OrszagTang, TriccoPriceKeepsMoreMagneticEnergyThanConstantResistivityAt128)
     EXPECT_TRUE(tp13.finished); // no NaN stopped it
     EXPECT_LT(tp13.energy_drift, 1e-2);
     EXPECT_GT(tp13.emag_half, fixed.emag_half);
-    EXPECT_LT(tp13.worst_divb, 1e-2); // REFERENCES.md: 0.1-1 % with cleaning
+    EXPECT_LT(tp13.worst_divb, 1e-2); // docs/references.md: 0.1-1 % with cleaning
 }
 
 } // namespace

@@ -1,4 +1,4 @@
-// The Sod shock tube against the exact Riemann solution (REFERENCES.md).
+// The Sod shock tube against the exact Riemann solution (docs/references.md).
 #include "apps/sod/sod.hpp"
 
 #include <gtest/gtest.h>
@@ -98,7 +98,7 @@ TEST(Sod, GammaFiveThirdsAlsoMatchesTheExactSolution) {
 // and n = 64 or 128 the left star reads P = 0.39, u = 0.85, rho = 0.51 and the
 // right one P = 0.277 (exact 0.30313, 0.92745, 0.42632): a 30 % error that
 // does not converge with n. The engine's accelerations on this lattice agree
-// with a direct evaluation of DESIGN section 4 to six digits, so this is the
+// with a direct evaluation of docs/design.md section 4 to six digits, so this is the
 // particle arrangement, not the force code. kappa is within 3 % of 1 on every
 // lattice the exact solution produces (stretch 1 ... 2.35, compression 2) for
 // Wendland C2 at hfact >= 1.7 (0.970 at 2.35), a kernel without the pairing
@@ -116,7 +116,7 @@ TEST(Sod, GammaFiveThirdsAlsoMatchesTheExactSolution) {
 // the right state, where the shock and contact that dominate L1 sit, is
 // resolved by spacing 2/n in 3D but 8/n in 1D. Hence also: at most 1.5 times
 // the 1D errors at 4n, whose right-state spacing is the 3D one (set before
-// running the 1D at 4n). Star state (exact solution, REFERENCES.md,
+// running the 1D at 4n). Star state (exact solution, docs/references.md,
 // gamma = 1.4: p* = 0.30313, u* = 0.92745, rho*_L = 0.42632,
 // rho*_R = 0.26557) to 3 %, measured from x = -0.014 (tail) to 0.185
 // (contact) and from 0.185 to 0.350 (shock) less 1.25 h at the tail and

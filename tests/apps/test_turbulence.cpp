@@ -1,7 +1,7 @@
 // Driven turbulence (apps/turbulence, physics/effects/driving.hpp): the
 // driving keeps the total momentum at zero, runs beside the density solve in
 // the step graph, gives the same bits for any thread count, and a short 16^3
-// Mach 10 run behaves as the literature says (REFERENCES.md).
+// Mach 10 run behaves as the literature says (docs/references.md).
 #include "apps/turbulence/turbulence.hpp"
 
 #include <gtest/gtest.h>
@@ -45,7 +45,7 @@ std::unique_ptr<engine::Simulation<3>> make_run(int n, std::optional<engine::Res
 }
 
 TEST(TurbulenceSetup, TurnoverTimeAndLattice) {
-    EXPECT_DOUBLE_EQ(T, 0.05); // REFERENCES.md: T = L / (2 M c_s) = 0.05
+    EXPECT_DOUBLE_EQ(T, 0.05); // docs/references.md: T = L / (2 M c_s) = 0.05
     const auto p = turb::make_lattice(8, 1.2, std::nullopt);
     EXPECT_EQ(p.size(), 512u);
     double mass = 0;
@@ -231,7 +231,7 @@ const ShortRun& pm05_run() {
     return r;
 }
 
-// REFERENCES.md: the driving brings the flow to steady state after ~2 T at
+// docs/references.md: the driving brings the flow to steady state after ~2 T at
 // rms Mach ~10; by 2 T it must be well supersonic (the bound, Mach > 3).
 TEST(TurbulenceShortRun, StaysFiniteAndReachesMach3) {
     const auto& r = tp13_run();

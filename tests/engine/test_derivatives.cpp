@@ -1,6 +1,6 @@
 // SPH derivatives on a periodic 3D lattice with analytic sinusoidal velocity
 // and internal energy, against the analytic values with the tolerances of
-// Phantom's own test suite (REFERENCES.md "Derivative checks").
+// Phantom's own test suite (docs/references.md "Derivative checks").
 //
 // The SPH gradient of sin(kx) on a lattice is k cos(kx) (1 - c (kh)^2) with
 // c ~ 0.14 for the cubic kernel, so a 1e-3 tolerance needs kh < 0.08: the

@@ -135,7 +135,7 @@ TEST(Isothermal, SoundWavePeriodIsIsothermal1D) {
 // SPH, which does not vanish as kh -> 0 at fixed neighbour number; for an
 // isothermal gas, c^2 - 2P/rho = -c^2 amplifies it). eps is ~ +2.5 % here and
 // about -5 % at hfact = 1.5, so the continuum c_s is the wrong yardstick.
-// The expectation is computed instead from the DESIGN section 4 equations
+// The expectation is computed instead from the docs/design.md section 4 equations
 // (grad-h density, Omega, momentum with P = c_s^2 rho) linearised on the
 // same lattice, written out here independently of physics/ and engine/.
 

@@ -1,5 +1,5 @@
 // SPMHD derivatives on a periodic 3D lattice against analytic fields, with
-// the tolerances of REFERENCES.md ("Derivative checks"), the scale freedom of
+// the tolerances of docs/references.md ("Derivative checks"), the scale freedom of
 // the Tricco & Price switch, and the energy budget of the resistive and
 // cleaning terms. Fields vary along x only, on a thin periodic slab with 128
 // particles per wavelength (see test_derivatives.cpp for why).

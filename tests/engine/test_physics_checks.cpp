@@ -6,13 +6,13 @@
 // diagnostics.
 //
 //   1. Borve et al. (2001) tensile correction with div B != 0 and its beta ramp
-//      (DESIGN section 4, "Momentum").
+//      (docs/design.md section 4, "Momentum").
 //   2. Damping of the cleaning field psi/c_h at the rate sigma c_h / h
-//      (Tricco, Price & Bate 2016; DESIGN section 4, "Cleaning").
-//   3. Cullen & Dehnen (2010) switch in the Gresho-Chan vortex (REFERENCES.md,
+//      (Tricco, Price & Bate 2016; docs/design.md section 4, "Cleaning").
+//   3. Cullen & Dehnen (2010) switch in the Gresho-Chan vortex (docs/references.md,
 //      "Stability cases"), against a converging flow where it must switch on.
 //   4. Energy budget of one force evaluation, sum m (v.a + du/dt) = 0, for
-//      pressure, viscosity and conduction (REFERENCES.md, "Derivative checks").
+//      pressure, viscosity and conduction (docs/references.md, "Derivative checks").
 #include "physics/hydro.hpp"
 #include "physics/kernels.hpp"
 #include "physics/mhd.hpp"
@@ -65,7 +65,7 @@ engine::MhdConfig ideal_mhd() {
 // ---------------------------------------------------------------------------
 // 1. Borve tensile correction.
 //
-// DESIGN section 4: dv_a/dt contains -f(beta_a) B_a (div B)_a^sym / rho_a with
+// docs/design.md section 4: dv_a/dt contains -f(beta_a) B_a (div B)_a^sym / rho_a with
 // f = 1 for beta < 2, (10 - beta)/8 for 2 <= beta < 10 and 0 above, beta = 2P/B^2
 // (magnetic pressure B^2/2). Two evaluations that differ only in the switch
 // must differ by exactly that term, particle by particle.
@@ -74,7 +74,7 @@ engine::MhdConfig ideal_mhd() {
 // lattice sum_b grad W_ab = 0, so the symmetric and the difference div B
 // agree to round-off and the check could not tell them apart.
 
-// The ramp as DESIGN states it (not physics::borve_weight: that is under test).
+// The ramp as docs/design.md states it (not physics::borve_weight: that is under test).
 double borve_ramp(double beta) {
     return beta < 2.0 ? 1.0 : beta < 10.0 ? (10.0 - beta) / 8.0 : 0.0;
 }
@@ -192,7 +192,7 @@ INSTANTIATE_TEST_SUITE_P(PhysicsChecks, TensileCorrection,
 // 2. Cleaning damping.
 //
 // d(psi/c_h)/dt = -c_h div B - (psi/c_h)/tau - 1/2 (psi/c_h) div v with
-// tau = h/(sigma c_h), c_h = f sqrt(c_s^2 + v_A^2) (DESIGN section 4). With
+// tau = h/(sigma c_h), c_h = f sqrt(c_s^2 + v_A^2) (docs/design.md section 4). With
 // uniform rho, P, B and v = 0, div B = div v = 0 and psi/c_h decays as
 // exp(-sigma c_h t / h). The leapfrog (kick, drift with the last rate, rate
 // at the predicted value, kick) is second order: with x = sigma c_h dt / h =
@@ -281,7 +281,7 @@ TEST_P(CleaningDamping, PsiDecaysAtSigmaChOverH) {
     EXPECT_LT(worst_discrete, 1e-10);
 }
 
-// sigma 0.3 and 1 (2D and 3D optimal values, REFERENCES.md) with f = 1, and
+// sigma 0.3 and 1 (2D and 3D optimal values, docs/references.md) with f = 1, and
 // f = 2 to check that c_h, not the sound speed, sets the rate.
 INSTANTIATE_TEST_SUITE_P(PhysicsChecks, CleaningDamping,
                          ::testing::Values(CleaningCase{0.3, 1.0}, CleaningCase{1.0, 1.0},
@@ -441,11 +441,11 @@ TEST(PhysicsChecks, CullenDehnenSwitchesOnInAConvergingFlow) {
 // ---------------------------------------------------------------------------
 // 4. Energy budget of one force evaluation.
 //
-// With the pair-symmetric forms of DESIGN section 4, the pressure terms of
+// With the pair-symmetric forms of docs/design.md section 4, the pressure terms of
 // dv/dt and du/dt cancel in sum_a m_a (v_a.a_a + du_a/dt) pair by pair (each
 // side with its own h, Omega), and so does the viscous pair force against its
 // heating; conduction is antisymmetric in (u_a - u_b), so sum m du/dt_cond = 0.
-// What is left is round-off: REFERENCES.md gives ~1e-12 (Phantom's test).
+// What is left is round-off: docs/references.md gives ~1e-12 (Phantom's test).
 // The forces are evaluated at velocity_pred, which equals velocity here.
 
 // A stirred 16^3 lattice with jittered positions and masses +-30 % (so h,

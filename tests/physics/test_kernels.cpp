@@ -1,4 +1,4 @@
-// Kernel normalisation, central values and derivatives (DESIGN section 4).
+// Kernel normalisation, central values and derivatives (docs/design.md section 4).
 #include "physics/kernels.hpp"
 
 #include <gtest/gtest.h>

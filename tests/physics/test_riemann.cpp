@@ -49,7 +49,7 @@ struct SodReference {
     double gamma, p, u, rho_left, rho_right, shock_speed;
 };
 
-// Published values from /work/shared/REFERENCES.md, "Sod shock tube" table,
+// Published values from docs/references.md, "Sod shock tube" table,
 // printed to 5 decimals, so compare with a half-unit-in-the-last-place margin.
 constexpr double kPrintedTol = 6e-6;
 

@@ -15,7 +15,7 @@ using physics::exact::SedovTaylor;
 
 constexpr double kGamma = 5.0 / 3.0;
 
-// xi0 = 1.1517 for gamma = 5/3 in 3D (REFERENCES.md, "Stability cases"),
+// xi0 = 1.1517 for gamma = 5/3 in 3D (docs/references.md, "Stability cases"),
 // given there to four decimals: the energy integral must reproduce it.
 TEST(SedovTaylor, EnergyIntegralGivesThePublishedXi0) {
     const SedovTaylor blast(kGamma);

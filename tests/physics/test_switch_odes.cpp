@@ -1,6 +1,6 @@
 // The per-particle switch rules (physics/switches.hpp, physics/mhd.hpp) checked
 // against independent values: the analytic solution of the switch ODEs, and
-// numbers worked out by hand in the comments (DESIGN section 4, switch table).
+// numbers worked out by hand in the comments (docs/design.md section 4, switch table).
 //
 // Every evolved switch has the form dalpha/dt = S - (alpha - alpha_floor)/tau. With
 // S and tau constant the exact solution is
@@ -90,7 +90,7 @@ void expect_exact_relaxation(const Step& step, double alpha0, double floor, doub
 }
 
 // ---------------------------------------------------------------------------
-// Morris & Monaghan (1997), MNRAS 284, 1: dalpha/dt = max(-div v, 0) - (alpha - alpha_min)/tau,
+// Morris & Monaghan (1997), J. Comput. Phys. 136, 41: dalpha/dt = max(-div v, 0) - (alpha - alpha_min)/tau,
 // tau = h / (sigma v_sig). Here h = 0.1, v_sig = 2, sigma = 0.1: tau = 0.1 / 0.2 = 0.5.
 // div v = -1 gives S = 1 and alpha_eq = 0.1 + 1 * 0.5 = 0.6.
 constexpr SwitchLimits kMM{0.1, 1.0, 0.1};
@@ -146,7 +146,7 @@ TEST(MorrisMonaghan97, ClippedToLimits) {
 }
 
 // ---------------------------------------------------------------------------
-// Price & Monaghan (2005), MNRAS 364, 384 (eq. 35; DESIGN switch table):
+// Price & Monaghan (2005), MNRAS 364, 384 (eq. 35; docs/design.md switch table):
 // dalpha_B/dt = max(|div B|, |curl B|)/sqrt(rho) - alpha_B/tau, tau = h / (0.1 v_sig).
 // Here h = 0.2, v_sig = 1: tau = 2, so alpha_eq = 2 S.
 constexpr double kPMh = 0.2, kPMvsig = 1.0, kPMtau = 2.0;
@@ -243,7 +243,7 @@ TEST(Price08, ClippedToLimits) {
 }
 
 // ---------------------------------------------------------------------------
-// The gradient form (DESIGN switch table, "this seed"): alpha = -h div v / v_sig where that
+// The gradient form (docs/design.md switch table, "this seed"): alpha = -h div v / v_sig where that
 // is larger, else dalpha/dt = -(alpha - alpha_min)/tau, integrated exactly (exponential).
 // h = 0.1, v_sig = 1, sigma = 0.1: tau = 1.
 constexpr SwitchLimits kGrad{0.1, 1.0, 0.1};
@@ -352,7 +352,7 @@ TEST(CullenDehnen10, SteadyStateAndClipping) {
 }
 
 // ---------------------------------------------------------------------------
-// Borve, Omang & Trulsen (2001), ApJ 561, 82, tensile-correction weight as in DESIGN
+// Borve, Omang & Trulsen (2001), ApJ 561, 82, tensile-correction weight as in docs/design.md
 // section 4: f = 1 for beta < 2, (10 - beta)/8 for 2 <= beta < 10, 0 above, beta = 2P/B^2.
 TEST(BorveWeight, RampInPlasmaBeta) {
     EXPECT_EQ(physics::borve_weight(1.0, 2.0), 1.0);              // beta = 1
