@@ -17,7 +17,9 @@
 // them at exit either. They are HDF5's, not ours, so LeakSanitizer ignores
 // leaks allocated inside libhdf5; our handles are closed by RAII (Handle).
 // Defined here, in a file every HDF5 user links, so that the linker keeps it.
-extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5\n"; }
+extern "C" const char* __lsan_default_suppressions() {
+    return "leak:libhdf5\n";
+}
 #endif
 
 namespace io {
