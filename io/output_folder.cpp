@@ -195,6 +195,22 @@ void OutputFolder::claim(const std::string& path) {
         throw WriteError(path + ": not written: it is an input of this run (--ics, --config or "
                                 "--restart), which a run never replaces");
     if (std::find(listed_.begin(), listed_.end(), name) != listed_.end()) return;
+    std::error_code ec;
+    if (refuse_unlisted_ && fs::exists(path, ec))
+        throw WriteError(path +
+                         ": not written: the file is already there and no run wrote it (it "
+                         "is not in " +
+                         std::string(manifest_name) +
+                         "), so it is taken to be yours; move it or choose another --out");
+    listed_.push_back(name);
+    write_manifest_locked();
+}
+
+void OutputFolder::adopt(const std::string& path) {
+    const std::string name = fs::path(path).filename().string();
+    std::lock_guard guard(mutex_);
+    if (name == manifest_name || name == lock_name || is_protected(path)) return;
+    if (std::find(listed_.begin(), listed_.end(), name) != listed_.end()) return;
     listed_.push_back(name);
     write_manifest_locked();
 }

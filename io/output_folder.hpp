@@ -68,13 +68,22 @@ public:
     // Files that must never be replaced or removed (--ics, --config, --restart).
     void protect(const std::vector<std::string>& paths);
 
+    // From now on, a file that exists but is not listed is a user's own: claim
+    // refuses to replace it. (Off for a folder from before manifests, whose
+    // earlier run's files were never listed.)
+    void refuse_unlisted(bool refuse) { refuse_unlisted_ = refuse; }
+
     // Removes every listed file except protected ones (which stay listed),
     // then rewrites the manifest; returns the names removed.
     std::vector<std::string> remove_listed();
 
     // Lists `path` (a file in this folder) before it is written. Throws
-    // WriteError when it is a protected input; other paths are ignored.
+    // WriteError when it is a protected input or (refuse_unlisted) a file
+    // that exists and is not listed; paths outside the folder are ignored.
     void claim(const std::string& path);
+    // Lists a file this run has just written by other means (a plotting
+    // script it ran), which exists already and is not a user's.
+    void adopt(const std::string& path);
 
     // Removes "<name>.tmp.<pid>" files of listed names whose writer is gone.
     void remove_stale_temporaries();
@@ -89,6 +98,7 @@ private:
     mutable std::mutex mutex_;
     std::vector<std::string> listed_;
     std::vector<std::string> protected_;
+    bool refuse_unlisted_ = false;
 };
 
 // The folder of the run in this process (one at a time): io's atomic writes

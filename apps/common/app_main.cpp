@@ -278,8 +278,13 @@ void plot(const std::vector<std::string>& args) {
     io::OutputFolder* folder = io::current_folder();
     const std::set<std::string> before =
         folder ? names_in(folder->path()) : std::set<std::string>{};
-    for (std::size_t k = 1; k < args.size(); ++k)
-        if (args[k - 1] == "--out") io::claim_output(args[k]);
+    try {
+        for (std::size_t k = 1; k < args.size(); ++k)
+            if (args[k - 1] == "--out") io::claim_output(args[k]);
+    } catch (const io::WriteError& e) { // a user's file of that name: not replaced
+        std::cerr << "warning: plot skipped: " << e.what() << "\n";
+        return;
+    }
     std::string cmd =
         "/usr/bin/python3 " + shell_quote(std::string(SPMHD_SCRIPTS_DIR) + "/" + args[0]);
     for (std::size_t k = 1; k < args.size(); ++k)
@@ -289,7 +294,7 @@ void plot(const std::vector<std::string>& args) {
     if (!folder) return;
     for (const std::string& name : names_in(folder->path()))
         if (!before.contains(name) && name.find(".tmp.") == std::string::npos)
-            folder->claim((std::filesystem::path(folder->path()) / name).string());
+            folder->adopt((std::filesystem::path(folder->path()) / name).string()); // new: ours
 }
 
 } // namespace apps

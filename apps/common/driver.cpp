@@ -699,10 +699,17 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
         static_cast<double>(sim.stats().density_evaluations) /
         (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
     summary["outputs"] = outputs_;
+    nlohmann::json diag = nlohmann::json::object();
+    try { // the app's profiles and plots: a failed write still leaves summary.json
+        if (result.status == "ok" && final_diagnostics) final_diagnostics(sim, diag);
+    } catch (const io::WriteError& e) {
+        result.exit_code = exit_io_error;
+        result.status = "io_error";
+        result.message = e.what();
+        std::cerr << "error: " << e.what() << "\n";
+    }
     summary["status"] = result.status;
     if (!result.message.empty()) summary["error"] = result.message;
-    nlohmann::json diag = nlohmann::json::object();
-    if (result.status == "ok" && final_diagnostics) final_diagnostics(sim, diag);
     summary["diagnostics"] = diag;
     io::write_text_atomic(opt_.out + "/summary.json", summary.dump(2));
     if (!opt_.trace.empty()) write_trace(opt_.trace, sim.timers());

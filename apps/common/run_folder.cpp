@@ -170,6 +170,9 @@ void take_run_folder(const CommonOptions& opt, const std::string& app) {
     folder->protect(inputs);
     folder->remove_stale_temporaries();
     if (opt.overwrite) folder->remove_listed();
+    // A user's file with the name of an output is never replaced (a folder
+    // from before manifests excepted: its old products were never listed).
+    folder->refuse_unlisted(contents.has_manifest || contents.run_files.empty());
     io::make_current(std::move(folder));
 }
 

@@ -113,6 +113,15 @@ else
   echo "note: no sod.png (plotting unavailable); the plot-manifest check is skipped"
 fi
 
+# A user's file with the name of an output, in a folder no run has used: not replaced.
+d="$work/collide"
+mkdir -p "$d" && echo "the user's own profiles" > "$d/profiles.csv"
+out=$("$bin/sph-sod" --n 104 --t-end 0.01 --dt-out 0.01 "${quiet[@]}" --out "$d" 2>&1); rc=$?
+[ $rc -eq 4 ] && echo "$out" | grep -qF "$d/profiles.csv: not written: the file is already there and no run wrote it" \
+  || fail "a run into a folder with the user's profiles.csv: rc $rc: $out"
+[ "$(cat "$d/profiles.csv")" = "the user's own profiles" ] || fail "the user's profiles.csv was replaced"
+grep -q '"status": "io_error"' "$d/summary.json" || fail "summary.json does not record the refused write"
+
 # A run's own input is never removed: --ics and --config inside --out.
 d="$work/input"
 "$bin/sph-sod" --n 200 --t-end 0.03 --dt-out 0.01 "${quiet[@]}" --out "$d" > /dev/null 2>&1

@@ -134,3 +134,23 @@ TEST_F(OutputFolderTest, StaleTemporariesOfTheRunsFilesGoAndNoOthers) {
     EXPECT_TRUE(fs::exists(path("notes.txt.tmp." + dead)));
     EXPECT_TRUE(fs::exists(path("energy.csv.tmp." + std::to_string(::getpid()))));
 }
+
+TEST_F(OutputFolderTest, AUsersFileWithAnOutputsNameIsNotReplaced) {
+    fs::create_directories(dir_);
+    std::ofstream(path("profiles.csv")) << "the user's own\n";
+    io::make_current(io::OutputFolder::open(dir_.string(), "sph-test"));
+    io::current_folder()->refuse_unlisted(true);
+    EXPECT_THROW(io::write_text_atomic(path("profiles.csv"), "a run's"), io::WriteError);
+    std::ifstream in(path("profiles.csv"));
+    std::string text;
+    std::getline(in, text);
+    EXPECT_EQ(text, "the user's own");
+    EXPECT_FALSE(listed("profiles.csv"));
+    // A file the run itself has written by other means (a plot) is adopted.
+    std::ofstream(path("plot.png")) << "png";
+    io::current_folder()->adopt(path("plot.png"));
+    EXPECT_TRUE(listed("plot.png"));
+    // Once listed, the run may write it again.
+    io::write_text_atomic(path("summary.json"), "{}");
+    EXPECT_NO_THROW(io::write_text_atomic(path("summary.json"), "{\"again\": 1}"));
+}
