@@ -1,6 +1,7 @@
 #include "engine/diagnostics.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace engine {
@@ -44,6 +45,9 @@ DiagnosticTable DiagnosticReducer<Dim>::combine(std::size_t particles) const {
     const std::size_t nd = diagnostics_.size();
     const std::size_t blocks = nd ? partials_.size() / nd : 0;
     std::vector<double> value(nd, 0.0);
+    for (std::size_t k = 0; k < nd; ++k) // a max starts below any value, negative ones included
+        if (diagnostics_[k].op == physics::Reduce::max)
+            value[k] = -std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < blocks; ++b)
         for (std::size_t k = 0; k < nd; ++k) {
             const double x = partials_[b * nd + k];

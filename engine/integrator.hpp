@@ -4,7 +4,7 @@
 //   engine::Integrator<3> kdk(effects);
 //   kdk.start(p);                          // y_half = y_pred = y
 //   kdk.open_and_drift(p, box, dt, blocks); // y_half, y_pred; x += dt v_half
-//   kdk.close_block(p, dt, active);        // y = y_half + dt/2 dy/dt, in the graph
+//   kdk.close(p, dt, active);              // y = y_half + dt/2 dy/dt, per block in the graph
 //
 // Nothing here is specific to one effect: a new evolved variable is a line in
 // its effect's declaration.

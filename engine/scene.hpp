@@ -57,6 +57,11 @@ struct NumericsConfig {
     double beta = 2.0;          // quadratic viscosity term
     double skin = 0.3;          // neighbour search radius = R h (1 + skin); see --skin
     std::size_t block_size = 0; // 0: chosen from N, never from the thread count
+
+    // hfact, or the kernel's default when it is 0: the one place the fallback lives.
+    double resolved_hfact() const {
+        return hfact > 0 ? hfact : physics::kernel_default_hfact(kernel);
+    }
 };
 
 template <int Dim>

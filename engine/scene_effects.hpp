@@ -2,8 +2,8 @@
 //
 //   auto effects = engine::effects_of(scene);   // one declaration per effect
 //
-// This is the one place a new effect is listed: one line below (and its
-// option in the Scene).
+// This is the one place a new effect is listed: a push_back in effects_of
+// (engine/scene_effects.cpp), with its option in the Scene.
 #pragma once
 
 #include "engine/scene.hpp"

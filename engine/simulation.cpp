@@ -32,10 +32,6 @@ void record_phase(StageTimers& timers, const char* name, std::uint64_t step,
                    thread < 0 ? 0 : thread});
 }
 
-double resolved_hfact(const NumericsConfig& num) {
-    return num.hfact > 0 ? num.hfact : physics::kernel_default_hfact(num.kernel);
-}
-
 std::size_t resolved_block_size(const NumericsConfig& num, std::size_t n) {
     // Independent of the thread count, so block-ordered sums are too.
     return num.block_size ? num.block_size : std::clamp<std::size_t>(n / 128, 64, 2048);
@@ -78,7 +74,7 @@ bool halos_within(const BlockHalos& halos, const BlockHalos& wide) {
 template <int Dim>
 Simulation<Dim>::Simulation(Scene<Dim> scene, Particles<Dim> initial,
                             std::vector<physics::Effect<Dim>> extra)
-    : scene_(std::move(scene)), p_(std::move(initial)), hfact_(resolved_hfact(scene_.numerics)),
+    : scene_(std::move(scene)), p_(std::move(initial)), hfact_(scene_.numerics.resolved_hfact()),
       effects_(checked_effects(scene_, p_, std::move(extra))),
       neighbours_(scene_.box, physics::kernel_radius(scene_.numerics.kernel), scene_.numerics.skin,
                   resolved_block_size(scene_.numerics, p_.size())),

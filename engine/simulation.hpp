@@ -9,9 +9,11 @@
 // Each step is kick-drift-kick leapfrog with a global timestep: the opening
 // kick and drift are one sweep, then the graph runs the stages the scene's
 // effects need (density+grad-h, gradients, switches, forces, the closing kick
-// and diagnostics) per block; the global timestep minimum is the one barrier
-// per step. Everything specific to an effect is in its declaration
-// (physics/effects/), listed once in engine/scene_effects.cpp.
+// and diagnostics) per block. A step waits twice: for the drift sweep (and a
+// neighbour rebuild when the lists are no longer valid) before the graph, and
+// for the whole graph at its end, where the blocks' timestep limits and
+// diagnostics are combined in block order into the next dt. Everything specific to an effect is in
+// its declaration (physics/effects/), listed once in engine/scene_effects.cpp.
 #pragma once
 
 #include "engine/checks.hpp"

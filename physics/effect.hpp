@@ -24,6 +24,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -310,9 +311,10 @@ double block_sum(const BlockContext<Dim>& ctx, Fn&& value) {
         s += value(i);
     return s;
 }
+// The maximum over nothing is -inf, so that negative values reduce correctly.
 template <int Dim, class Fn>
 double block_max(const BlockContext<Dim>& ctx, Fn&& value) {
-    double s = 0;
+    double s = -std::numeric_limits<double>::infinity();
     for (const std::uint32_t i : ctx.active)
         s = std::max(s, value(i));
     return s;

@@ -1,9 +1,13 @@
 // Magnetic field gradients and the per-particle MHD helpers (docs/design.md section 4,
 // code units with magnetic pressure B^2/2, v_A^2 = B^2/rho).
 //
-//   physics::MhdInputs mhd{...};
-//   auto g = physics::magnetic_gradient<2, physics::CubicSpline>(i, nbr, nn, hydro, mhd);
-//   double a = physics::tp13_alpha_b(h, g, B, alpha_min, alpha_max);
+//   // the gradient walk (physics/effects/mhd.hpp) sums dB^i/dx^j per particle:
+//   auto g = physics::magnetic_gradient_tensor<2>(pairs, B, m, rho[i], omega[i]);
+//   double a = physics::tp13_alpha_b(h, grad_b_norm, b_norm, alpha_min, alpha_max);
+//   // grad_b_norm: g's Frobenius norm; b_norm: |B_i|
+//
+// magnetic_gradient (below) is the same sum over a raw neighbour list, kept as
+// the tests' reference for it.
 #pragma once
 
 #include "physics/hydro.hpp"
@@ -187,11 +191,17 @@ inline double tp13_alpha_b(double h, double grad_b_norm, double b_norm, double a
     return std::fmin(std::fmax(h * grad_b_norm / b_norm, alpha_min), alpha_max);
 }
 
-// Price & Monaghan (2005): d alpha_B/dt = max(|div B|, |curl B|)/sqrt(rho) - alpha_B/tau,
-// tau = h/(0.1 v_sig), integrated implicitly in the decay term over dt.
-inline double pm05_alpha_b(double alpha_old, double dt, double h, double rho, double div_b,
-                           double curl_b, double v_sig, double alpha_min, double alpha_max) {
-    const double source = std::fmax(std::fabs(div_b), curl_b) / std::sqrt(rho);
+// The source of the Price & Monaghan (2005) switch: max(|div B|, |curl B|).
+inline double pm05_source(double div_b, double curl_b_norm) {
+    return std::fmax(std::fabs(div_b), curl_b_norm);
+}
+
+// Price & Monaghan (2005): d alpha_B/dt = S/sqrt(rho) - alpha_B/tau with
+// S = pm05_source(div B, |curl B|), tau = h/(0.1 v_sig), integrated
+// implicitly in the decay term over dt.
+inline double pm05_alpha_b(double alpha_old, double dt, double h, double rho, double source_b,
+                           double v_sig, double alpha_min, double alpha_max) {
+    const double source = source_b / std::sqrt(rho);
     const double inv_tau = 0.1 * v_sig / h;
     const double a = (alpha_old + dt * source) / (1.0 + dt * inv_tau);
     return std::fmin(std::fmax(a, alpha_min), alpha_max);

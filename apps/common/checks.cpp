@@ -164,9 +164,8 @@ double estimated_bytes(double particles, int dim, const CommonOptions& opt) {
     // Neighbours within the kernel support (radius R h, R = 2 for the cubic,
     // 3 for the quintic), h = hfact times the spacing: the d-ball's volume in
     // spacings, about twice that in the cached pair lists.
-    const auto kernel = physics::kernel_from_name(opt.kernel);
-    const double hfact = opt.hfact > 0 ? opt.hfact : physics::kernel_default_hfact(kernel);
-    const double R = physics::kernel_radius(kernel) * hfact;
+    const double R =
+        physics::kernel_radius(physics::kernel_from_name(opt.kernel)) * hfact_from(opt);
     const double ball = dim == 1   ? 2 * R
                         : dim == 2 ? std::numbers::pi * R * R
                                    : 4.0 / 3.0 * std::numbers::pi * R * R * R;

@@ -209,8 +209,7 @@ engine::NumericsConfig numerics_from(const CommonOptions& opt) {
 }
 
 double hfact_from(const CommonOptions& opt) {
-    return opt.hfact > 0 ? opt.hfact
-                         : physics::kernel_default_hfact(physics::kernel_from_name(opt.kernel));
+    return numerics_from(opt).resolved_hfact();
 }
 
 // --- timing table and trace -----------------------------------------------

@@ -220,7 +220,7 @@ Effect<Dim> resistivity(const ResistivitySwitch& sw, ResistiveSignal signal) {
             detail::magnetic_gradient_term<Dim>(F::pm05_source, [](const Tensor& g) {
                 const double div = g[0][0] + g[1][1] + g[2][2];
                 const double c0 = g[2][1] - g[1][2], c1 = g[0][2] - g[2][0], c2 = g[1][0] - g[0][1];
-                return std::fmax(std::fabs(div), std::sqrt(c0 * c0 + c1 * c1 + c2 * c2));
+                return pm05_source(div, std::sqrt(c0 * c0 + c1 * c1 + c2 * c2));
             }));
         const SwitchSignal vsig_of{true};
         Access update = vsig_of.access();
@@ -235,7 +235,7 @@ Effect<Dim> resistivity(const ResistivitySwitch& sw, ResistiveSignal signal) {
                                double* aB = v.write(F::alpha_B);
                                const auto vsig = vsig_of.bind(v);
                                for (const std::uint32_t i : ctx.active)
-                                   aB[i] = pm05_alpha_b(aold[i], ctx.dt, h[i], rho[i], src[i], 0.0,
+                                   aB[i] = pm05_alpha_b(aold[i], ctx.dt, h[i], rho[i], src[i],
                                                         vsig(i), lo, hi);
                            }});
     }

@@ -222,3 +222,23 @@ TEST(Effects, GlobalReductionNodeRemovesTheMeanForceDeterministically) {
 }
 
 } // namespace
+
+TEST(Effects, AMaximumDiagnosticOfNegativeValuesIsTheirMaximum) {
+    // max over particles of -(10 + x): every value negative, so a reduction
+    // that starts from 0 (instead of -inf) would report 0.
+    physics::Effect<3> e;
+    e.name = "negative maximum";
+    e.diagnostics.push_back(
+        {"minus_ten_minus_x_max", physics::Reduce::max, false, Access{{Field::position}, {}, {}},
+         [](const physics::BlockContext<3>& ctx, const FieldView& v) {
+             const double* x = v.own3(Field::position)[0];
+             return physics::block_max(ctx, [&](std::size_t i) { return -(10.0 + x[i]); });
+         }});
+    engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2), {e});
+    sim.initialise();
+    const auto& p = sim.particles();
+    double lowest_x = 1e300;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        lowest_x = std::min(lowest_x, p.col(Field::position, 0)[i]);
+    EXPECT_EQ(sim.diagnostics()["minus_ten_minus_x_max"], -(10.0 + lowest_x));
+}

@@ -90,9 +90,9 @@ void expect_exact_relaxation(const Step& step, double alpha0, double floor, doub
 }
 
 // ---------------------------------------------------------------------------
-// Morris & Monaghan (1997), J. Comput. Phys. 136, 41: dalpha/dt = max(-div v, 0) - (alpha - alpha_min)/tau,
-// tau = h / (sigma v_sig). Here h = 0.1, v_sig = 2, sigma = 0.1: tau = 0.1 / 0.2 = 0.5.
-// div v = -1 gives S = 1 and alpha_eq = 0.1 + 1 * 0.5 = 0.6.
+// Morris & Monaghan (1997), J. Comput. Phys. 136, 41: dalpha/dt = max(-div v, 0) - (alpha -
+// alpha_min)/tau, tau = h / (sigma v_sig). Here h = 0.1, v_sig = 2, sigma = 0.1: tau = 0.1 / 0.2 =
+// 0.5. div v = -1 gives S = 1 and alpha_eq = 0.1 + 1 * 0.5 = 0.6.
 constexpr SwitchLimits kMM{0.1, 1.0, 0.1};
 constexpr double kMMh = 0.1, kMMvsig = 2.0, kMMtau = 0.5;
 
@@ -153,7 +153,8 @@ constexpr double kPMh = 0.2, kPMvsig = 1.0, kPMtau = 2.0;
 
 Step pm05(double rho, double div_b, double curl_b, double amin = 0.0, double amax = 1.0) {
     return [=](double a, double dt) {
-        return physics::pm05_alpha_b(a, dt, kPMh, rho, div_b, curl_b, kPMvsig, amin, amax);
+        return physics::pm05_alpha_b(a, dt, kPMh, rho, physics::pm05_source(div_b, curl_b), kPMvsig,
+                                     amin, amax);
     };
 }
 
