@@ -46,8 +46,9 @@ std::string read_text(const std::string& path) {
     return text;
 }
 
-std::string holder_text(long pid, const std::string& description) {
-    return description.empty() ? "process " + std::to_string(pid) : description;
+std::string holder_text(const LockHolder& holder) {
+    return holder.description.empty() ? "process " + std::to_string(holder.pid)
+                                      : holder.description;
 }
 
 // The folders this process holds. A POSIX record lock is released when the
@@ -71,9 +72,18 @@ bool held_here(const std::string& folder) {
 
 } // namespace
 
-FolderLocked::FolderLocked(const std::string& folder, long pid_, std::string holder_)
-    : std::runtime_error(folder + " is in use by another run (" + holder_text(pid_, holder_) + ")"),
-      pid(pid_), holder(std::move(holder_)) {}
+FolderLocked::FolderLocked(const std::string& folder, LockHolder holder_)
+    : std::runtime_error(folder + " is in use by another run (" + holder_text(holder_) + ")"),
+      holder(std::move(holder_)) {}
+
+bool is_bookkeeping(const std::string& name) {
+    return name == manifest_name || name == lock_name;
+}
+
+std::string folder_of(const std::string& path) {
+    const fs::path parent = fs::path(path).parent_path();
+    return parent.empty() ? "." : parent.string();
+}
 
 std::optional<LockHolder> lock_holder(const std::string& folder) {
     if (held_here(folder)) return std::nullopt;
@@ -98,11 +108,7 @@ std::optional<std::vector<std::string>> read_manifest(const std::string& folder)
 
 bool same_path(const std::string& a, const std::string& b) {
     std::error_code ec;
-    if (fs::equivalent(a, b, ec)) return true;
-    const fs::path ca = fs::weakly_canonical(fs::absolute(a), ec);
-    if (ec) return false;
-    const fs::path cb = fs::weakly_canonical(fs::absolute(b), ec);
-    return !ec && ca == cb;
+    return fs::equivalent(a, b, ec) || canonical(a) == canonical(b);
 }
 
 std::unique_ptr<OutputFolder> OutputFolder::open(const std::string& folder,
@@ -123,7 +129,7 @@ std::unique_ptr<OutputFolder> OutputFolder::open(const std::string& folder,
         const int error = errno;
         const long pid = blocking_pid(fd);
         ::close(fd);
-        if (error == EACCES || error == EAGAIN) throw FolderLocked(folder, pid, read_text(path));
+        if (error == EACCES || error == EAGAIN) throw FolderLocked(folder, {pid, read_text(path)});
         throw WriteError(path + ": cannot lock the output folder: " + std::strerror(error));
     }
     // For whoever is refused: which run holds the folder.
@@ -185,16 +191,24 @@ std::vector<std::string> OutputFolder::remove_listed() {
     return removed;
 }
 
+bool OutputFolder::is_listed_locked(const std::string& name) const {
+    return std::find(listed_.begin(), listed_.end(), name) != listed_.end();
+}
+
+void OutputFolder::list_locked(const std::string& name) {
+    listed_.push_back(name);
+    write_manifest_locked();
+}
+
 void OutputFolder::claim(const std::string& path) {
-    const fs::path file(path);
-    const std::string name = file.filename().string();
-    if (name == manifest_name || name == lock_name) return;
+    const std::string name = fs::path(path).filename().string();
+    if (is_bookkeeping(name)) return;
     std::lock_guard guard(mutex_);
-    if (!same_path(file.parent_path().empty() ? "." : file.parent_path().string(), path_)) return;
+    if (!same_path(folder_of(path), path_)) return;
     if (is_protected(path))
         throw WriteError(path + ": not written: it is an input of this run (--ics, --config or "
                                 "--restart), which a run never replaces");
-    if (std::find(listed_.begin(), listed_.end(), name) != listed_.end()) return;
+    if (is_listed_locked(name)) return;
     std::error_code ec;
     if (refuse_unlisted_ && fs::exists(path, ec))
         throw WriteError(path +
@@ -202,17 +216,14 @@ void OutputFolder::claim(const std::string& path) {
                          "is not in " +
                          std::string(manifest_name) +
                          "), so it is taken to be yours; move it or choose another --out");
-    listed_.push_back(name);
-    write_manifest_locked();
+    list_locked(name);
 }
 
 void OutputFolder::adopt(const std::string& path) {
     const std::string name = fs::path(path).filename().string();
     std::lock_guard guard(mutex_);
-    if (name == manifest_name || name == lock_name || is_protected(path)) return;
-    if (std::find(listed_.begin(), listed_.end(), name) != listed_.end()) return;
-    listed_.push_back(name);
-    write_manifest_locked();
+    if (is_bookkeeping(name) || is_protected(path) || is_listed_locked(name)) return;
+    list_locked(name);
 }
 
 void OutputFolder::write_manifest_locked() {
@@ -231,8 +242,7 @@ void OutputFolder::remove_stale_temporaries() {
         const auto at = name.rfind(".tmp.");
         if (at == std::string::npos) continue;
         const std::string base = name.substr(0, at), digits = name.substr(at + 5);
-        const bool ours = base == manifest_name ||
-                          std::find(listed_.begin(), listed_.end(), base) != listed_.end();
+        const bool ours = base == manifest_name || is_listed_locked(base);
         if (!ours || digits.empty() ||
             !std::all_of(digits.begin(), digits.end(),
                          [](unsigned char c) { return std::isdigit(c); }))

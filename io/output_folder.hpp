@@ -30,19 +30,26 @@ namespace io {
 inline constexpr const char* manifest_name = "spmhd-manifest.txt";
 inline constexpr const char* lock_name = ".spmhd-lock";
 
+// The process holding a folder's lock.
+struct LockHolder {
+    long pid = 0;
+    std::string description; // what the lock file says of it ("sph-gresho, pid 123"), may be empty
+};
+
 // Another live process holds the folder's lock.
 struct FolderLocked : std::runtime_error {
-    FolderLocked(const std::string& folder, long pid, std::string holder);
-    long pid;           // the process holding the lock
-    std::string holder; // what the lock file says of it ("sph-gresho, pid 123"), may be empty
+    FolderLocked(const std::string& folder, LockHolder holder);
+    LockHolder holder;
 };
 
 // The process holding `folder`'s lock, if any; creates nothing.
-struct LockHolder {
-    long pid = 0;
-    std::string description; // the lock file's text
-};
 std::optional<LockHolder> lock_holder(const std::string& folder);
+
+// The manifest and the lock file: the folder's bookkeeping, not a run's output.
+bool is_bookkeeping(const std::string& name);
+
+// The folder that holds `path` ("." for a bare file name).
+std::string folder_of(const std::string& path);
 
 // The names listed in `folder`'s manifest; nullopt when it has none.
 std::optional<std::vector<std::string>> read_manifest(const std::string& folder);
@@ -90,6 +97,8 @@ public:
 
 private:
     OutputFolder(std::string path, int lock_fd, std::vector<std::string> listed);
+    bool is_listed_locked(const std::string& name) const;
+    void list_locked(const std::string& name); // adds it and rewrites the manifest
     void write_manifest_locked();
     bool is_protected(const std::string& path) const;
 

@@ -92,10 +92,16 @@ herr_t keep_innermost(unsigned, const H5E_error2_t* error, void* out) {
     return 0;
 }
 
-[[noreturn]] void hdf5_fail(const std::string& what) {
+// The innermost message on HDF5's error stack, which is then cleared.
+std::string innermost_error() {
     std::string reason;
     H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, keep_innermost, &reason);
     H5Eclear2(H5E_DEFAULT);
+    return reason;
+}
+
+[[noreturn]] void hdf5_fail(const std::string& what) {
+    const std::string reason = innermost_error();
     throw std::runtime_error(reason.empty() ? what : what + " (HDF5: " + reason + ")");
 }
 
@@ -554,22 +560,18 @@ std::size_t element_count(hid_t space_id, const std::string& what) {
     return static_cast<std::size_t>(count);
 }
 
-// Reads PartType0/<name> whole, converted by HDF5 to T.
-template <typename T>
-std::vector<T> read_particle_field(const std::string& path, const std::string& name,
-                                   bool integer_only) {
+// Reads PartType0/<name> whole, converted by HDF5 to double.
+std::vector<double> read_numeric_field(const std::string& path, const std::string& name) {
     QuietErrors quiet;
     Handle file = open_for_reading(path);
     Handle set(H5Dopen2(file.get(), ("PartType0/" + name).c_str(), H5P_DEFAULT), H5Dclose,
                "cannot open dataset");
     const H5T_class_t cls = type_class(H5Dget_type(set.get()), "cannot get type");
-    if (cls != H5T_INTEGER && (integer_only || cls != H5T_FLOAT))
-        throw std::runtime_error(integer_only ? "not an integer dataset" : "not a numeric dataset");
-    std::vector<T> values(element_count(H5Dget_space(set.get()), "cannot get size"));
+    if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw std::runtime_error("not a numeric dataset");
+    std::vector<double> values(element_count(H5Dget_space(set.get()), "cannot get size"));
     if (!values.empty())
-        check(
-            H5Dread(set.get(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-            "cannot read");
+        check(H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+              "cannot read");
     return values;
 }
 
@@ -602,11 +604,11 @@ std::vector<std::uint64_t> read_particle_ids(const std::string& path, const std:
     return ids;
 }
 
-template <typename T>
-std::vector<T> read_field_or_throw(const char* caller, const std::string& path,
-                                   const std::string& name, bool integer_only) {
+// Runs `read` (of PartType0/<name>), naming the caller, file and dataset on failure.
+template <class Read>
+auto named_read(const char* caller, const std::string& path, const std::string& name, Read read) {
     try {
-        return read_particle_field<T>(path, name, integer_only);
+        return read(path, name);
     } catch (const std::exception& e) {
         throw std::runtime_error(std::string(caller) + ": " + path + ": dataset PartType0/" + name +
                                  ": " + e.what());
@@ -742,12 +744,16 @@ attribute_values(const std::string& path, const std::string& object, const std::
 
 // ---- verifying checksums ------------------------------------------------------
 
-// The innermost HDF5 message of a failure, for the corruption report.
+// HDF5's reason for a failure, for the corruption report.
 std::string hdf5_reason() {
-    std::string reason;
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, keep_innermost, &reason);
-    H5Eclear2(H5E_DEFAULT);
+    const std::string reason = innermost_error();
     return reason.empty() ? "HDF5 could not read it" : "HDF5: " + reason;
+}
+
+// An identifier opened while verifying: a failure is corruption of `object`.
+Handle opened(hid_t id, Handle::Closer closer, const std::string& path, const std::string& object) {
+    if (id < 0) throw CorruptFile(path, object, hdf5_reason());
+    return Handle(id, closer, "");
 }
 
 bool has_fletcher32(hid_t set) {
@@ -762,56 +768,42 @@ bool has_fletcher32(hid_t set) {
 }
 
 // Reads one dataset whole in its own file type (no conversion), which runs
-// the filter pipeline and so the checksum. False when it has no data.
+// the filter pipeline and so the checksum; an empty one has nothing to check.
 void verify_dataset(const std::string& path, hid_t file, const std::string& name,
                     ChecksumReport& report) {
-    const hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
-    if (set < 0) throw CorruptFile(path, "dataset " + name, hdf5_reason());
-    Handle owned(set, H5Dclose, "");
-    const hid_t type = H5Dget_type(set);
-    const hid_t space = H5Dget_space(set);
-    if (type < 0 || space < 0) {
-        if (type >= 0) H5Tclose(type);
-        if (space >= 0) H5Sclose(space);
-        throw CorruptFile(path, "dataset " + name, hdf5_reason());
-    }
-    Handle owned_type(type, H5Tclose, ""), owned_space(space, H5Sclose, "");
-    const hssize_t points = H5Sget_simple_extent_npoints(space);
-    const std::size_t bytes = points > 0 ? static_cast<std::size_t>(points) * H5Tget_size(type) : 0;
-    if (bytes == 0) return;
-    if (!has_fletcher32(set)) {
+    const std::string object = "dataset " + name;
+    const Handle set = opened(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose, path, object);
+    const Handle type = opened(H5Dget_type(set.get()), H5Tclose, path, object);
+    const Handle space = opened(H5Dget_space(set.get()), H5Sclose, path, object);
+    const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+    if (points <= 0) return;
+    if (!has_fletcher32(set.get())) {
         report.unprotected.push_back(name);
         return;
     }
-    std::vector<unsigned char> buffer(bytes);
-    if (H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
-        throw CorruptFile(path, "dataset " + name, hdf5_reason());
+    std::vector<unsigned char> buffer(static_cast<std::size_t>(points) * H5Tget_size(type.get()));
+    if (H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
+        throw CorruptFile(path, object, hdf5_reason());
     ++report.verified;
-}
-
-ChecksumReport verify_all(const std::string& path) {
-    QuietErrors quiet;
-    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0) throw CorruptFile(path, "the file's metadata", hdf5_reason());
-    Handle owned(file, H5Fclose, "");
-    std::vector<std::string> links;
-    if (H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC, collect_name, &links) < 0)
-        throw CorruptFile(path, "the file's metadata (its groups)", hdf5_reason());
-    ChecksumReport report;
-    for (const std::string& name : links) {
-        const hid_t object = H5Oopen(file, name.c_str(), H5P_DEFAULT);
-        if (object < 0) throw CorruptFile(path, "object " + name, hdf5_reason());
-        const H5I_type_t kind = H5Iget_type(object);
-        H5Oclose(object);
-        if (kind == H5I_DATASET) verify_dataset(path, file, name, report);
-    }
-    return report;
 }
 
 } // namespace
 
 ChecksumReport verify_checksums(const std::string& path) {
-    return verify_all(path);
+    QuietErrors quiet;
+    const Handle file = opened(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
+                               "the file's metadata");
+    std::vector<std::string> links;
+    if (H5Lvisit(file.get(), H5_INDEX_NAME, H5_ITER_INC, collect_name, &links) < 0)
+        throw CorruptFile(path, "the file's metadata (its groups)", hdf5_reason());
+    ChecksumReport report;
+    for (const std::string& name : links) {
+        const Handle object = opened(H5Oopen(file.get(), name.c_str(), H5P_DEFAULT), H5Oclose, path,
+                                     "object " + name);
+        if (H5Iget_type(object.get()) == H5I_DATASET)
+            verify_dataset(path, file.get(), name, report);
+    }
+    return report;
 }
 
 std::uint32_t hdf5_metadata_checksum(const void* bytes, std::size_t size) {
@@ -870,16 +862,11 @@ void write_snapshot(const std::string& path, const SnapshotData& data) {
 }
 
 std::vector<double> read_dataset(const std::string& path, const std::string& name) {
-    return read_field_or_throw<double>("io::read_dataset", path, name, false);
+    return named_read("io::read_dataset", path, name, read_numeric_field);
 }
 
 std::vector<std::uint64_t> read_ids(const std::string& path, const std::string& name) {
-    try {
-        return read_particle_ids(path, name);
-    } catch (const std::exception& e) {
-        throw std::runtime_error("io::read_ids: " + path + ": dataset PartType0/" + name + ": " +
-                                 e.what());
-    }
+    return named_read("io::read_ids", path, name, read_particle_ids);
 }
 
 double read_header_double(const std::string& path, const std::string& attribute) {

@@ -151,12 +151,6 @@ std::string recorded_config(const CLI::App& app) {
     return app_line + out + comment;
 }
 
-// The folder that holds `path` ("." for a bare file name).
-std::string folder_of(const std::string& path) {
-    const auto parent = std::filesystem::path(path).parent_path();
-    return parent.empty() ? "." : parent.string();
-}
-
 // A config file records the app that wrote it (a hidden --app option, so that
 // the strict parse accepts the key); another app's file is refused before its
 // values are parsed (they may not even be valid for this app).
@@ -204,7 +198,7 @@ int app_main(CLI::App& app, int argc, char** argv, CommonOptions& opt,
         // A restart continues in the folder that holds the checkpoint now, not
         // the one the run was started in (it may have been moved or copied).
         if (std::find(flags.begin(), flags.end(), "--out") == flags.end())
-            args.insert(args.end(), {"--out", folder_of(restart)});
+            args.insert(args.end(), {"--out", io::folder_of(restart)});
     }
     std::string recorded_app = self;
     app.add_option("--app", recorded_app, "the app that wrote a config file")

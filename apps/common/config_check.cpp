@@ -67,6 +67,13 @@ std::string trim(const std::string& s) {
     return s.substr(b, e - b + 1);
 }
 
+// A key or value without its surrounding quotes, if it has them.
+std::string unquoted(const std::string& s) {
+    if (s.size() > 1 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
+        return s.substr(1, s.size() - 2);
+    return s;
+}
+
 bool key_char(char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
 }
@@ -133,10 +140,7 @@ void check_config_text(const std::string& text, const std::string& path,
                                   "]; this app takes no sections, every key is top-level");
         }
         const auto eq = line.find('=');
-        std::string key = trim(line.substr(0, eq));
-        if (key.size() > 1 && (key.front() == '"' || key.front() == '\'') &&
-            key.back() == key.front())
-            key = key.substr(1, key.size() - 2);
+        const std::string key = unquoted(trim(line.substr(0, eq)));
         if (eq == std::string::npos) {
             if (std::find(keys.begin(), keys.end(), key) != keys.end())
                 throw ConfigFileError(where + "'" + key + "' has no value; write '" + key +
@@ -175,19 +179,10 @@ void check_config_file(const std::string& path, const std::vector<std::string>& 
 
 std::optional<std::string> config_value(const std::string& path, const std::string& key) {
     std::ifstream in(path);
-    auto trim = [](std::string s) {
-        const auto first = s.find_first_not_of(" \t\r");
-        const auto last = s.find_last_not_of(" \t\r");
-        return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
-    };
     for (std::string line; std::getline(in, line);) {
         const auto eq = line.find('=');
-        if (eq == std::string::npos || trim(line.substr(0, eq)) != key) continue;
-        std::string value = trim(line.substr(eq + 1));
-        if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
-            value.back() == value.front())
-            value = value.substr(1, value.size() - 2);
-        return value;
+        if (eq != std::string::npos && unquoted(trim(line.substr(0, eq))) == key)
+            return unquoted(trim(line.substr(eq + 1)));
     }
     return std::nullopt;
 }

@@ -31,22 +31,21 @@ bool is_run_file_name(const std::string& name) {
            name == "checkpoint.hdf5" || is_snapshot_name(name);
 }
 
-bool is_bookkeeping(const std::string& name) {
-    return name == io::manifest_name || name == io::lock_name;
-}
-
-std::string folder_of(const std::string& path) {
-    const fs::path parent = fs::path(path).parent_path();
-    return parent.empty() ? "." : parent.string();
-}
-
 // The inputs of this run that lie in `folder` and are among its run files.
+// The inputs this run must never remove or replace: all of them, except a
+// checkpoint continued in place, which the run replaces as it goes on.
+std::vector<std::string> protected_inputs(const CommonOptions& opt, bool continuing) {
+    std::vector<std::string> kept;
+    for (const std::string& input : opt.inputs)
+        if (!(continuing && input == opt.restart)) kept.push_back(input);
+    return kept;
+}
+
 std::vector<std::string> inputs_among(const CommonOptions& opt, const FolderContents& contents,
                                       bool continuing) {
     std::vector<std::string> hit;
-    for (const std::string& input : opt.inputs) {
-        if (continuing && input == opt.restart) continue; // replaced as the run goes on
-        if (!io::same_path(folder_of(input), opt.out)) continue;
+    for (const std::string& input : protected_inputs(opt, continuing)) {
+        if (!io::same_path(io::folder_of(input), opt.out)) continue;
         const std::string name = fs::path(input).filename().string();
         if (std::find(contents.run_files.begin(), contents.run_files.end(), name) !=
             contents.run_files.end())
@@ -127,7 +126,7 @@ FolderContents inspect_run_folder(const std::string& folder) {
     contents.has_manifest = manifest.has_value();
     for (const auto& entry : fs::directory_iterator(folder, ec)) {
         const std::string name = entry.path().filename().string();
-        if (is_bookkeeping(name) || !entry.is_regular_file(ec)) continue;
+        if (io::is_bookkeeping(name) || !entry.is_regular_file(ec)) continue;
         const bool listed =
             manifest ? std::find(manifest->begin(), manifest->end(), name) != manifest->end()
                      : is_run_file_name(name);
@@ -139,7 +138,7 @@ FolderContents inspect_run_folder(const std::string& folder) {
 }
 
 bool continues_in_place(const CommonOptions& opt) {
-    return !opt.restart.empty() && io::same_path(folder_of(opt.restart), opt.out);
+    return !opt.restart.empty() && io::same_path(io::folder_of(opt.restart), opt.out);
 }
 
 void check_run_folder(const CommonOptions& opt) {
@@ -154,7 +153,7 @@ void take_run_folder(const CommonOptions& opt, const std::string& app) {
     try {
         folder = io::OutputFolder::open(opt.out, app);
     } catch (const io::FolderLocked& e) {
-        refuse_locked(opt.out, {e.pid, e.holder});
+        refuse_locked(opt.out, e.holder);
     }
     // Under the lock: what app_main saw may have changed since.
     const bool continuing = continues_in_place(opt);
@@ -164,10 +163,7 @@ void take_run_folder(const CommonOptions& opt, const std::string& app) {
     if (!contents.has_manifest && (opt.overwrite || continuing))
         for (const auto& name : contents.run_files)
             folder->claim((fs::path(opt.out) / name).string());
-    std::vector<std::string> inputs; // a checkpoint continued in place is replaced as the run goes
-    for (const auto& input : opt.inputs)
-        if (!(continuing && input == opt.restart)) inputs.push_back(input);
-    folder->protect(inputs);
+    folder->protect(protected_inputs(opt, continuing));
     folder->remove_stale_temporaries();
     if (opt.overwrite) folder->remove_listed();
     // A user's file with the name of an output is never replaced (a folder

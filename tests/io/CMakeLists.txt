@@ -4,10 +4,12 @@ include(GoogleTest)
 
 add_executable(test_snapshot test_snapshot.cpp)
 target_link_libraries(test_snapshot PRIVATE spmhd_io GTest::gtest_main)
+target_include_directories(test_snapshot PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(test_snapshot)
 
 add_executable(test_output_folder test_output_folder.cpp)
 target_link_libraries(test_output_folder PRIVATE spmhd_io GTest::gtest_main)
+target_include_directories(test_output_folder PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(test_output_folder)
 
 add_executable(make_test_snapshot make_test_snapshot.cpp)

@@ -2,6 +2,7 @@
 // that lists exactly the files a run wrote, and the inputs it never touches.
 #include "io/atomic_file.hpp"
 #include "io/output_folder.hpp"
+#include "support/temp_folder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,23 +21,15 @@ namespace {
 
 class OutputFolderTest : public ::testing::Test {
 protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("spmhd_folder_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(dir_);
-    }
-    void TearDown() override {
-        io::release_current();
-        fs::remove_all(dir_);
-    }
-    std::string path(const std::string& name) const { return (dir_ / name).string(); }
+    void TearDown() override { io::release_current(); }
+    std::string path(const std::string& name) const { return folder_.file(name); }
     bool listed(const std::string& name) const {
         const auto names = io::read_manifest(dir_.string()).value_or(std::vector<std::string>{});
         return std::find(names.begin(), names.end(), name) != names.end();
     }
 
-    fs::path dir_;
+    testing_support::TempFolder folder_{"spmhd_folder", false}; // OutputFolder::open creates it
+    const fs::path& dir_ = folder_.path();
 };
 
 // Runs `child` in a forked process; its return value is the exit status.
@@ -70,7 +63,7 @@ TEST_F(OutputFolderTest, AnotherProcessIsRefusedAndToldWhoHoldsTheFolder) {
         try {
             io::OutputFolder::open(dir_.string(), "intruder");
         } catch (const io::FolderLocked& e) {
-            return e.pid == parent ? 0 : 3;
+            return e.holder.pid == parent ? 0 : 3;
         }
         return 4;
     });

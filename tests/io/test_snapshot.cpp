@@ -1,5 +1,6 @@
 #include "io/atomic_file.hpp"
 #include "io/snapshot.hpp"
+#include "support/temp_folder.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -25,21 +26,13 @@ namespace {
 // A fresh, empty folder per test, removed afterwards.
 class SnapshotTest : public ::testing::Test {
 protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("spmhd_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    std::string file(const std::string& name) const { return (dir_ / name).string(); }
+    std::string file(const std::string& name) const { return folder_.file(name); }
     std::size_t entries() const {
         return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {}));
     }
 
-    fs::path dir_;
+    testing_support::TempFolder folder_{"spmhd_io"};
+    const fs::path& dir_ = folder_.path();
 };
 
 // Four particles in a 3D box, with every field the driver writes.
