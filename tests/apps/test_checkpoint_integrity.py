@@ -76,6 +76,11 @@ def flipped(data, offset, bit=0x10):
     return bytes(b)
 
 
+# The control: the checkpoint as written restarts, to the straight run's bits.
+r, same = restart_with(image, "intact")
+if r.returncode != 0 or not same:
+    fail(f"the intact checkpoint: exit {r.returncode}, same bits: {same}, {r.stderr[-300:]}")
+
 # Where each dataset's data lies in the file.
 chunks = []
 with h5py.File(checkpoint, "r") as f:

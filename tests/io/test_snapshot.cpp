@@ -401,6 +401,16 @@ TEST_F(SnapshotTest, AFlippedByteInMetadataIsFound) {
         flip_byte(path, offset);
         EXPECT_THROW(io::verify_checksums(path), io::CorruptFile) << "byte " << offset;
     }
+    // An attribute's value, where nothing but the object header's checksum
+    // would notice: "quintic" read back as "quintac" is still a valid string.
+    io::write_snapshot(path, small_snapshot());
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    in.close();
+    const auto at = bytes.find("quintic");
+    ASSERT_NE(at, std::string::npos);
+    flip_byte(path, at + 5);
+    EXPECT_THROW(io::verify_checksums(path), io::CorruptFile);
 }
 
 TEST_F(SnapshotTest, SuperblockChecksumMatchesHdf5s) {

@@ -50,12 +50,15 @@ expected = {
     "Velocities": (0, 1, -1),
     "Masses": (1, 0, 0),
     "Densities": (1, -3, 0),
+    "Density": (1, -3, 0),  # yt's name: a hard link to Densities
     "InternalEnergies": (0, 2, -2),
+    "InternalEnergy": (0, 2, -2),
     "SmoothingLengths": (0, 1, 0),
     "SmoothingLength": (0, 1, 0),
     "Pressures": (1, -1, -2),
     "ParticleIDs": (0, 0, 0),
     "ViscosityParameters": (0, 0, 0),
+    "ConductivityParameters": (0, 0, 0),
     "MagneticFluxDensities": (0.5, -0.5, -1),
     "MagneticDivergences": (0.5, -1.5, -1),
     "DednerScalarsOverCleaningSpeeds": (0.5, -0.5, -1),
@@ -114,7 +117,9 @@ for name, command in runs.items():
             for key in text_names:
                 if not isinstance(attrs.get(key), bytes):
                     fail(f"{name}: {dataset} lacks the text attribute '{key}'")
-            if dataset in expected and all(k in attrs for k in exponent_names[:5]):
+            if dataset not in expected:  # every dataset's dimensions are checked
+                fail(f"{name}: {dataset} has no expected dimensions in this test")
+            elif all(k in attrs for k in exponent_names[:5]):
                 got = tuple(float(attrs[k][0]) for k in exponent_names[:5])
                 want = expected[dataset] + (0, 0)
                 if got != want:
