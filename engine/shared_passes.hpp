@@ -1,16 +1,15 @@
 // The shared neighbour passes that every effect feeds (docs/design.md section 6):
-// the density and grad-h solve, the gradient walk and the force walk. Each is
-// a plain loop over a block's active particles calling per-particle physics;
-// effects add their terms through the declarations of physics/effect.hpp.
+// the density and grad-h solve and the gradient walk (the force walk is
+// engine/force_walk.hpp). Each is a plain loop over a block's active particles
+// calling per-particle physics; effects add their terms through the
+// declarations of physics/effect.hpp.
 #pragma once
 
 #include "physics/density.hpp"
 #include "physics/effect.hpp"
 #include "physics/gradients.hpp"
-#include "physics/hydro.hpp"
 
 #include <functional>
-#include <type_traits>
 #include <vector>
 
 namespace engine::passes {
@@ -101,98 +100,6 @@ void gradient_block(const BlockContext<Dim>& ctx, const FieldView& geometry,
         for (const auto& term : terms)
             term(pairs);
     }
-}
-
-template <int Dim>
-using BoundForceTerm = std::function<void(std::size_t, const physics::HydroForce<Dim>&)>;
-
-// The force walk's inputs, fetched through the view of the effects' declared pair reads.
-template <int Dim>
-physics::HydroInputs<Dim> force_inputs(const FieldView& v, const physics::ForceWalkOptions& o,
-                                       const BlockContext<Dim>& ctx, int velocity_components) {
-    using F = Field;
-    physics::HydroInputs<Dim> in;
-    for (int d = 0; d < Dim; ++d)
-        in.x[d] = v.halo(F::position, d);
-    for (int d = 0; d < velocity_components; ++d)
-        in.v[d] = v.halo(F::velocity_pred, d);
-    in.m = v.halo(F::mass);
-    in.rho = v.halo(F::density);
-    in.omega = v.halo(F::omega);
-    in.inv_h = v.halo(F::inv_h);
-    in.inv_omega_rho2 = v.halo(F::inv_omega_rho2);
-    in.P = v.halo(F::pressure);
-    in.cs = v.halo(F::sound_speed);
-    in.alpha = v.halo(F::alpha_visc);
-    if (o.conduction) {
-        in.u = v.halo(F::internal_energy_pred);
-        in.alpha_u = v.halo(F::alpha_cond);
-    }
-    in.beta = o.beta;
-    in.wrap = ctx.wrap;
-    return in;
-}
-
-// Every pair term of every effect in one walk, then the effects' own-particle terms.
-template <int Dim, class K, bool Energy, bool Conduction, bool Mhd, bool Cleaning>
-void force_block(const BlockContext<Dim>& ctx, const FieldView& v,
-                 const physics::ForceWalkOptions& o,
-                 const std::vector<BoundForceTerm<Dim>>& terms) {
-    using F = Field;
-    constexpr int nv = Mhd ? 3 : Dim;
-    auto in = force_inputs(v, o, ctx, nv);
-    physics::MhdInputs mhd;
-    if constexpr (Mhd) {
-        for (int c = 0; c < 3; ++c)
-            mhd.B[c] = v.halo(F::B, c);
-        mhd.alpha_B = v.halo(F::alpha_B);
-        mhd.signal_speed = v.halo(F::signal_speed);
-        if constexpr (Cleaning) mhd.psi_ch = v.halo(F::psi_ch_pred);
-        mhd.clean_factor = o.clean_factor;
-        mhd.signal = o.signal;
-        in.mhd = &mhd;
-    }
-    std::array<double*, 3> a{}, dB{};
-    for (int d = 0; d < nv; ++d)
-        a[d] = v.write(F::acceleration, d);
-    if constexpr (Mhd)
-        for (int c = 0; c < 3; ++c)
-            dB[c] = v.write(F::dBrho_dt, c);
-    double* dudt = Energy ? v.write(F::dudt) : nullptr;
-    double* vsig = v.write(F::vsig_max);
-    for (const std::uint32_t i : ctx.active) {
-        const auto nb = ctx.neighbours(i);
-        const auto f = physics::hydro_force<Dim, K, Energy, Conduction, Mhd, Cleaning>(
-            i, nb.data(), nb.size(), in);
-        for (int d = 0; d < nv; ++d)
-            a[d][i] = f.a[d];
-        if constexpr (Mhd)
-            for (int c = 0; c < 3; ++c)
-                dB[c][i] = f.dBrho_dt[c];
-        if constexpr (Energy) dudt[i] = f.dudt;
-        vsig[i] = f.vsig_max;
-        for (const auto& term : terms)
-            term(i, f);
-    }
-}
-
-// Calls fn(std::bool_constant<...> x4) for the options' combination of pair terms.
-template <class Fn>
-void dispatch_force_terms(const physics::ForceWalkOptions& o, Fn&& fn) {
-    auto mhd = [&](auto energy, auto conduction) {
-        if (!o.mhd)
-            fn(energy, conduction, std::false_type{}, std::false_type{});
-        else if (o.cleaning)
-            fn(energy, conduction, std::true_type{}, std::true_type{});
-        else
-            fn(energy, conduction, std::true_type{}, std::false_type{});
-    };
-    if (!o.energy)
-        mhd(std::false_type{}, std::false_type{});
-    else if (o.conduction)
-        mhd(std::true_type{}, std::true_type{});
-    else
-        mhd(std::true_type{}, std::false_type{});
 }
 
 } // namespace engine::passes

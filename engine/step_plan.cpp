@@ -1,6 +1,7 @@
 #include "engine/step_plan.hpp"
 
 #include "engine/checks.hpp"
+#include "engine/force_walks.hpp"
 #include "engine/shared_passes.hpp"
 
 #include <tbb/parallel_for.h>
@@ -9,17 +10,39 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 
 namespace engine {
 
 using physics::Access;
 using physics::FieldView;
 
+namespace {
+// The stages whose per-block bodies run hooks; the gradient and force walks
+// take terms instead, so a hook declared there would never run.
+template <int Dim>
+void check_hook_stages(const std::vector<physics::Effect<Dim>>& effects) {
+    for (const auto& e : effects)
+        for (const auto& h : e.hooks)
+            if (h.stage == physics::Stage::gradients || h.stage == physics::Stage::forces ||
+                h.stage == physics::Stage::count)
+                throw std::invalid_argument(
+                    "effect '" + e.name + "' declares a hook at stage '" +
+                    (h.stage == physics::Stage::count ? "count" : physics::stage_name(h.stage)) +
+                    "', which runs no hooks: the gradient walk takes gradient terms and the force "
+                    "walk pair terms and own-particle force terms (physics/effect.hpp)");
+}
+} // namespace
+
 template <int Dim>
 StepPlan<Dim>::StepPlan(const std::vector<physics::Effect<Dim>>& effects, StepState<Dim> state)
     : effects_(effects), s_(std::move(state)) {
+    check_hook_stages(effects_);
+    std::vector<const physics::PairTermDeclaration*> terms;
     for (const auto& e : effects_)
-        if (e.configure_force_walk) e.configure_force_walk(force_options_);
+        for (const auto& t : e.pair_terms)
+            terms.push_back(&t);
+    force_walk_ = find_force_walk<Dim>(terms, s_.kernel);
 }
 
 template <int Dim>
@@ -193,37 +216,35 @@ std::vector<Stage> StepPlan<Dim>::stages() {
                 }
             }
             add_hook_stage("switches", Stage::switches, false);
-            // Every pair term in one walk, then the own-particle terms.
-            {
-                std::vector<Participant> who;
-                Access pairs;
-                for (const auto& e : effects_)
-                    if (!(e.force_pairs.reads() | e.force_pairs.writes).empty()) {
-                        who.push_back({e.name + " (force pairs)", e.force_pairs});
-                        pairs |= e.force_pairs;
-                    }
-                std::vector<std::pair<const physics::ForceTerm<Dim>*, FieldView>> terms;
-                for (const auto& e : effects_)
-                    for (const auto& t : e.force_terms) {
-                        who.push_back({e.name + " (forces)", t.access});
-                        terms.emplace_back(&t, view(e.name + " (forces)", t.access));
-                    }
-                const FieldView walk = view("force walk", pairs);
-                st.push_back(make_stage("forces", who, [this, walk, terms](std::size_t b) {
-                    std::vector<passes::BoundForceTerm<Dim>> bound;
-                    for (const auto& [t, v] : terms)
-                        bound.push_back(t->bind(v));
-                    const auto ctx = context(b);
-                    passes::dispatch_force_terms(
-                        force_options_, [&](auto e, auto c, auto m, auto cl) {
-                            passes::force_block<Dim, K, decltype(e)::value, decltype(c)::value,
-                                                decltype(m)::value, decltype(cl)::value>(
-                                ctx, walk, force_options_, bound);
-                        });
-                }));
-            }
         },
         s_.kernel);
+    // Every pair term in one walk, each through its effect's view, then the own-particle terms.
+    {
+        std::vector<Participant> who{{"pair geometry", passes::pair_geometry_access()}};
+        std::vector<FieldView> term_views;
+        for (const auto& e : effects_)
+            for (const auto& t : e.pair_terms) {
+                const std::string name = e.name + " (" + t.name + ")";
+                who.push_back({name, t.access});
+                term_views.push_back(view(name, t.access));
+            }
+        who.push_back({"force walk", force_walk_.store});
+        std::vector<std::pair<const physics::ForceTerm<Dim>*, FieldView>> terms;
+        for (const auto& e : effects_)
+            for (const auto& t : e.force_terms) {
+                who.push_back({e.name + " (forces)", t.access});
+                terms.emplace_back(&t, view(e.name + " (forces)", t.access));
+            }
+        const FieldView geometry = view("pair geometry", passes::pair_geometry_access());
+        const FieldView store = view("force walk", force_walk_.store);
+        st.push_back(
+            make_stage("forces", who, [this, geometry, store, term_views, terms](std::size_t b) {
+                std::vector<passes::BoundForceTerm<Dim>> bound;
+                for (const auto& [t, v] : terms)
+                    bound.push_back(t->bind(v));
+                force_walk_.run(context(b), geometry, store, term_views, bound);
+            }));
+    }
     // Global reductions between the forces and the kick: one node, block order.
     add_hook_stage("reduce", Stage::reduce, true);
     // Closing kick of every evolved variable and the timestep limits.

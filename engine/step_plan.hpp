@@ -10,6 +10,7 @@
 #pragma once
 
 #include "engine/diagnostics.hpp"
+#include "engine/force_walks.hpp"
 #include "engine/integrator.hpp"
 #include "engine/neighbour_maintenance.hpp"
 #include "engine/particles.hpp"
@@ -88,7 +89,7 @@ private:
 
     const std::vector<physics::Effect<Dim>>& effects_;
     StepState<Dim> s_;
-    physics::ForceWalkOptions force_options_;
+    ForceWalkRunner<Dim> force_walk_;
     std::vector<std::vector<std::uint32_t>> active_;
     std::vector<std::uint32_t> all_;
     std::vector<std::pair<std::string, std::vector<Participant>>> participants_;

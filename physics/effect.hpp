@@ -17,8 +17,8 @@
 // silent data race in the task graph.
 #pragma once
 
-#include "physics/fields.hpp"
-#include "physics/hydro.hpp"
+#include "physics/field_view.hpp"
+#include "physics/pair_term.hpp"
 #include "physics/periodic.hpp"
 
 #include <array>
@@ -54,70 +54,6 @@ constexpr const char* stage_name(Stage s) {
                                      "integrate", "start"};
     return names[static_cast<int>(s)];
 }
-
-// What a stage body reads from its own particles, from its halo (the
-// neighbours' values) and writes (own particles only: gather form).
-struct Access {
-    FieldSet own, halo, writes;
-    Access& operator|=(const Access& o) {
-        own |= o.own;
-        halo |= o.halo;
-        writes |= o.writes;
-        return *this;
-    }
-    FieldSet reads() const { return own | halo; }
-};
-
-// Column pointers of the particle store, indexed by field and component
-// (nullptr where not allocated).
-using FieldColumns = std::array<std::array<double*, 3>, static_cast<std::size_t>(Field::count)>;
-
-class FieldView {
-public:
-    FieldView() = default;
-    FieldView(const FieldColumns* columns, Access access, std::string who)
-        : columns_(columns), access_(std::move(access)), who_(std::move(who)) {}
-
-    // A field of the particle being updated (declared own, halo or written).
-    const double* own(Field f, int c = 0) const {
-        return column(f, c, access_.own | access_.halo | access_.writes, "reads");
-    }
-    // A field read at neighbours: must be declared as a halo read.
-    const double* halo(Field f, int c = 0) const {
-        return column(f, c, access_.halo, "reads halo");
-    }
-    double* write(Field f, int c = 0) const { return column(f, c, access_.writes, "writes"); }
-    // All three components (nullptr past the allocated ones).
-    std::array<const double*, 3> own3(Field f) const { return triple(f, false); }
-    std::array<const double*, 3> halo3(Field f) const { return triple(f, true); }
-    bool allocated(Field f) const { return (*columns_)[index(f)][0] != nullptr; }
-    const Access& access() const { return access_; }
-    const std::string& who() const { return who_; }
-
-private:
-    static std::size_t index(Field f) { return static_cast<std::size_t>(f); }
-    double* column(Field f, int c, const FieldSet& allowed, const char* verb) const {
-        if (!allowed.has(f))
-            throw std::logic_error(who_ + " " + verb + " '" + std::string(field_name(f)) +
-                                   "' without declaring it");
-        double* p = (*columns_)[index(f)][static_cast<std::size_t>(c)];
-        if (!p)
-            throw std::logic_error(who_ + " " + verb + " '" + std::string(field_name(f)) +
-                                   "' component " + std::to_string(c) + ", which is not allocated");
-        return p;
-    }
-    std::array<const double*, 3> triple(Field f, bool halo) const {
-        std::array<const double*, 3> out{};
-        for (int c = 0; c < 3; ++c)
-            if ((*columns_)[index(f)][static_cast<std::size_t>(c)])
-                out[static_cast<std::size_t>(c)] = halo ? this->halo(f, c) : own(f, c);
-        return out;
-    }
-
-    const FieldColumns* columns_ = nullptr;
-    Access access_;
-    std::string who_;
-};
 
 // One block's share of a stage: the particles to update and their neighbours.
 template <int Dim>
@@ -290,8 +226,7 @@ struct Effect {
     std::vector<std::pair<Field, double>> initial_values;
     std::vector<Hook<Dim>> hooks;
     std::vector<GradientTerm<Dim>> gradient_terms;
-    Access force_pairs; // its share of the shared force walk's pair terms
-    std::function<void(ForceWalkOptions&)> configure_force_walk;
+    std::vector<PairTermDeclaration> pair_terms; // its terms of the shared force walk
     std::vector<ForceTerm<Dim>> force_terms;
     std::vector<Evolved> evolved;
     std::vector<Keep> keep;

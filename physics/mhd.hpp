@@ -6,11 +6,13 @@
 //   double a = physics::tp13_alpha_b(h, grad_b_norm, b_norm, alpha_min, alpha_max);
 //   // grad_b_norm: g's Frobenius norm; b_norm: |B_i|
 //
-// magnetic_gradient (below) is the same sum over a raw neighbour list, kept as
-// the tests' reference for it.
+// The MHD pair terms of the shared force walk (physics/pair_term.hpp) follow:
+// the Maxwell stress and induction, artificial resistivity and the cleaning force.
 #pragma once
 
-#include "physics/hydro.hpp"
+#include "physics/math.hpp"
+#include "physics/pair_term.hpp"
+#include "physics/periodic.hpp"
 
 #include <array>
 #include <cmath>
@@ -18,83 +20,150 @@
 
 namespace physics {
 
-// The gradient of B in the difference form (Tricco & Price 2013):
-//   dB^i/dx^j = -1/(Omega_a rho_a) sum_b m_b (B_a - B_b)^i d_j W_ab(h_a),
-// its trace (the difference div B used by cleaning), its curl, and the
-// symmetric div B used by the Borve et al. tensile correction:
-//   div B_sym = rho_a sum_b m_b [B_a/(Omega_a rho_a^2) . grad W(h_a) + B_b/(Omega_b rho_b^2) . grad
-//   W(h_b)].
-struct MagneticGradient {
-    double grad[3][3] = {}; // grad[i][j] = dB^i/dx^j (j < Dim)
-    double div_diff = 0, div_sym = 0;
-    double curl[3] = {};
-    double frobenius() const {
-        double s = 0;
-        for (const auto& row : grad)
-            for (double g : row)
-                s += g * g;
-        return std::sqrt(s);
+// How the resistive signal speed is formed.
+enum class ResistiveSignal {
+    cross_velocity, // |v_ab x rhat| (Phantom)
+    fast_speed      // mean fast speed + |v_ab . rhat| (ndspmhd)
+};
+
+// The ideal-MHD pair terms: the Maxwell stress (isotropic magnetic pressure
+// and the anisotropic tension), the induction equation
+//   d(B/rho)_a/dt = -1/(Omega_a rho_a^2) sum_b m_b v_ab (B_a.rhat) F_a,
+// and both forms of div B as by-products (the cleaning source, the Borve correction).
+struct MagneticForce {
+    static constexpr PairOutputs outputs{
+        .radial = true, .accel = true, .induction = true, .three_velocities = true};
+    Access access() const {
+        return {{Field::B}, {Field::B}, {Field::acceleration, Field::dBrho_dt}};
+    }
+    struct Bound {
+        const double *B0, *B1, *B2;
+        struct A {
+            double B[3], pressure_o; // B_a and B_a^2/2 / (Omega_a rho_a^2)
+        };
+        A own(const PairOrigin& a) const {
+            const std::size_t i = a.index;
+            const double b0 = B0[i], b1 = B1[i], b2 = B2[i];
+            return {{b0, b1, b2}, 0.5 * (b0 * b0 + b1 * b1 + b2 * b2) * a.inv_omega_rho2};
+        }
+        // own: [0] symmetric div B sum, [1] difference div B sum, [2..4] induction.
+        [[gnu::always_inline]] PairSum<5> pair(const A& a, const Pair& p) const {
+            const double Bb0 = B0[p.b], Bb1 = B1[p.b], Bb2 = B2[p.b];
+            const double B2b = Bb0 * Bb0 + Bb1 * Bb1 + Bb2 * Bb2;
+            const double Ba_r = (a.B[0] * p.dx[0] + a.B[1] * p.dx[1] + a.B[2] * p.dx[2]) * p.rinv;
+            const double Bb_r = (Bb0 * p.dx[0] + Bb1 * p.dx[1] + Bb2 * p.dx[2]) * p.rinv;
+            const double sa = p.mb * Ba_r * p.Fa_o, sb = p.mb * Bb_r * p.Fb_o;
+            PairSum<5> s;
+            s.radial = -p.mb * (a.pressure_o * p.Fa + 0.5 * B2b * p.Fb_o);
+            s.accel[0] = sa * a.B[0] + sb * Bb0; // all three components, in any dimension
+            s.accel[1] = sa * a.B[1] + sb * Bb1;
+            s.accel[2] = sa * a.B[2] + sb * Bb2;
+            s.own[0] = sa + sb;
+            s.own[1] = p.mb * (Ba_r - Bb_r) * p.Fa;
+            const double ind = p.mb * Ba_r * p.Fa;
+            s.own[2] = ind * p.dv[0];
+            s.own[3] = ind * p.dv[1];
+            s.own[4] = ind * p.dv[2];
+            return s;
+        }
+        template <int Dim>
+        void finish(const A&, const PairOrigin& a, const double* sums, HydroForce<Dim>& f) const {
+            f.div_B_sym = a.rho * sums[0];
+            f.div_B = -sums[1] / (a.omega * a.rho);
+            for (int c = 0; c < 3; ++c)
+                f.dBrho_dt[c] -= a.inv_omega_rho2 * sums[2 + c];
+        }
+    };
+    Bound bind(const FieldView& v) const {
+        return {v.halo(Field::B, 0), v.halo(Field::B, 1), v.halo(Field::B, 2)};
     }
 };
 
-template <int Dim, class K>
-MagneticGradient magnetic_gradient(std::size_t i, const std::uint32_t* nbr, std::size_t nn,
-                                   const HydroInputs<Dim>& in) {
-    const MhdInputs& mhd = *in.mhd;
-    const double ha = in.h[i], hainv = 1.0 / ha;
-    const double fnorm_a = K::template norm<Dim>() * ipow<Dim + 1>(hainv);
-    const double rho_a = in.rho[i], omega_a = in.omega[i];
-    const double Ba[3] = {mhd.B[0][i], mhd.B[1][i], mhd.B[2][i]};
-    const double rsupport = K::radius;
-    double g00 = 0, g01 = 0, g02 = 0, g10 = 0, g11 = 0, g12 = 0, g20 = 0, g21 = 0, g22 = 0;
-    double sym_a = 0, sym_b = 0;
-#pragma omp simd reduction(+ : g00, g01, g02, g10, g11, g12, g20, g21, g22, sym_a, sym_b)
-    for (std::size_t k = 0; k < nn; ++k) {
-        const std::uint32_t j = nbr[k];
-        double dx[3] = {0, 0, 0}, r2 = 0;
-        for (int d = 0; d < Dim; ++d) {
-            dx[d] = in.wrap.apply(in.x[d][i] - in.x[d][j], d);
-            r2 += dx[d] * dx[d];
-        }
-        const double r = std::sqrt(r2);
-        const double rinv = r > 0 ? 1.0 / r : 0.0;
-        const double hbinv = 1.0 / in.h[j];
-        const double qa = r * hainv, qb = r * hbinv;
-        const double mb = in.m[j];
-        // m_b F_a / r, so that m_b grad_a W_ab(h_a) = fa * dx.
-        const double fa = qa < rsupport ? mb * fnorm_a * K::template dshape<Dim>(qa) * rinv : 0.0;
-        const double fb = qb < rsupport ? mb * K::template norm<Dim>() * ipow<Dim + 1>(hbinv) *
-                                              K::template dshape<Dim>(qb) * rinv
-                                        : 0.0;
-        const double dB0 = Ba[0] - mhd.B[0][j], dB1 = Ba[1] - mhd.B[1][j],
-                     dB2 = Ba[2] - mhd.B[2][j];
-        g00 += fa * dB0 * dx[0];
-        g10 += fa * dB1 * dx[0];
-        g20 += fa * dB2 * dx[0];
-        g01 += fa * dB0 * dx[1];
-        g11 += fa * dB1 * dx[1];
-        g21 += fa * dB2 * dx[1];
-        g02 += fa * dB0 * dx[2];
-        g12 += fa * dB1 * dx[2];
-        g22 += fa * dB2 * dx[2];
-        const double Bb_dx = mhd.B[0][j] * dx[0] + mhd.B[1][j] * dx[1] + mhd.B[2][j] * dx[2];
-        const double Ba_dx = Ba[0] * dx[0] + Ba[1] * dx[1] + Ba[2] * dx[2];
-        sym_a += fa * Ba_dx;
-        sym_b += fb * Bb_dx / (in.omega[j] * in.rho[j] * in.rho[j]);
+// Artificial resistivity on all pairs (Price & Monaghan 2005; Tricco & Price 2013):
+// d(B/rho)_a/dt += C (B_a - B_b), du_a/dt -= C |B_a - B_b|^2 / 2, with
+// C = 1/2 alpha_B,ab v_sig^B m_b [F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)].
+struct ArtificialResistivity {
+    ResistiveSignal signal = ResistiveSignal::cross_velocity;
+    static constexpr PairOutputs outputs{.dudt = true, .induction = true, .three_velocities = true};
+    Access access() const {
+        const FieldSet reads{Field::alpha_B, Field::B, Field::signal_speed};
+        return {reads, reads, {Field::dBrho_dt}};
     }
-    const double s = -1.0 / (omega_a * rho_a);
-    MagneticGradient g;
-    const double raw[3][3] = {{g00, g01, g02}, {g10, g11, g12}, {g20, g21, g22}};
-    for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < Dim; ++b)
-            g.grad[a][b] = s * raw[a][b];
-    g.div_diff = g.grad[0][0] + g.grad[1][1] + g.grad[2][2];
-    g.curl[0] = g.grad[2][1] - g.grad[1][2];
-    g.curl[1] = g.grad[0][2] - g.grad[2][0];
-    g.curl[2] = g.grad[1][0] - g.grad[0][1];
-    g.div_sym = rho_a * (sym_a / (omega_a * rho_a * rho_a) + sym_b);
-    return g;
-}
+    struct Bound {
+        const double *alpha_B, *B0, *B1, *B2, *vw;
+        bool cross;
+        struct A {
+            double alpha_B, B[3], vw;
+        };
+        A own(const PairOrigin& a) const {
+            const std::size_t i = a.index;
+            return {alpha_B[i], {B0[i], B1[i], B2[i]}, vw[i]};
+        }
+        [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
+            const std::uint32_t b = p.b;
+            double vsig;
+            if (cross) {
+                const double cx = p.dv[1] * p.dx[2] - p.dv[2] * p.dx[1];
+                const double cy = p.dv[2] * p.dx[0] - p.dv[0] * p.dx[2];
+                const double cz = p.dv[0] * p.dx[1] - p.dv[1] * p.dx[0];
+                vsig = std::sqrt(cx * cx + cy * cy + cz * cz) * p.rinv;
+            } else {
+                vsig = 0.5 * (a.vw + vw[b]) + std::fabs(p.vdotr);
+            }
+            const double C = 0.25 * (a.alpha_B + alpha_B[b]) * vsig * p.mb * (p.Fa_o + p.Fb_o);
+            const double e0 = a.B[0] - B0[b], e1 = a.B[1] - B1[b], e2 = a.B[2] - B2[b];
+            PairSum<0> s;
+            s.dBrho_dt[0] = C * e0;
+            s.dBrho_dt[1] = C * e1;
+            s.dBrho_dt[2] = C * e2;
+            s.dudt = -0.5 * C * (e0 * e0 + e1 * e1 + e2 * e2);
+            return s;
+        }
+        template <int Dim>
+        void finish(const A&, const PairOrigin&, const double*, HydroForce<Dim>&) const {}
+    };
+    Bound bind(const FieldView& v) const {
+        return {v.halo(Field::alpha_B),      v.halo(Field::B, 0),
+                v.halo(Field::B, 1),         v.halo(Field::B, 2),
+                v.halo(Field::signal_speed), signal == ResistiveSignal::cross_velocity};
+    }
+};
+
+// The cleaning field's force on B/rho, -(1/rho) grad psi in the form conjugate
+// to the difference div B: -sum_b m_b [psi_a F_a/(Omega_a rho_a^2) + psi_b F_b/(Omega_b rho_b^2)]
+// rhat, psi = c_h (psi/c_h), c_h = f v_fast.
+struct CleaningForce {
+    double clean_factor = 1.0;
+    static constexpr PairOutputs outputs{.induction = true, .three_velocities = true};
+    Access access() const {
+        const FieldSet reads{Field::psi_ch_pred, Field::signal_speed};
+        return {reads, reads, {Field::dBrho_dt}};
+    }
+    struct Bound {
+        const double *psi_ch, *vw;
+        double f;
+        struct A {
+            double psi_o; // psi_a / (Omega_a rho_a^2)
+        };
+        A own(const PairOrigin& a) const {
+            return {f * vw[a.index] * psi_ch[a.index] * a.inv_omega_rho2};
+        }
+        [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
+            const double psi_b = f * vw[p.b] * psi_ch[p.b];
+            const double g = -p.mb * (a.psi_o * p.Fa + psi_b * p.Fb_o) * p.rinv;
+            PairSum<0> s;
+            s.dBrho_dt[0] = g * p.dx[0];
+            s.dBrho_dt[1] = g * p.dx[1];
+            s.dBrho_dt[2] = g * p.dx[2];
+            return s;
+        }
+        template <int Dim>
+        void finish(const A&, const PairOrigin&, const double*, HydroForce<Dim>&) const {}
+    };
+    Bound bind(const FieldView& v) const {
+        return {v.halo(Field::psi_ch_pred), v.halo(Field::signal_speed), clean_factor};
+    }
+};
 
 // What the cleaning subcycles read: the step's final state, with B = rho (B/rho)
 // and the pseudo-time scalar psi of the subcycles.

@@ -5,6 +5,7 @@
 
 #include "physics/effect.hpp"
 #include "physics/gradients.hpp"
+#include "physics/hydro.hpp"
 #include "physics/switches.hpp"
 
 #include <string>
@@ -36,9 +37,7 @@ Effect<Dim> conduction(const ConductivitySwitch& sw) {
     Effect<Dim> e;
     e.name = "conduction (" + switch_name(sw) + ")";
     e.owns = {F::alpha_cond};
-    e.force_pairs = {
-        {F::alpha_cond, F::internal_energy_pred}, {F::alpha_cond, F::internal_energy_pred}, {}};
-    e.configure_force_walk = [](ForceWalkOptions& o) { o.conduction = true; };
+    e.pair_terms.push_back(declare_pair_term("artificial conductivity", ArtificialConductivity{}));
     std::visit(
         [&](const auto& s) {
             using S = std::decay_t<decltype(s)>;

@@ -7,6 +7,7 @@
 
 #include "physics/effect.hpp"
 #include "physics/eos.hpp"
+#include "physics/hydro.hpp"
 
 #include <cmath>
 #include <limits>
@@ -34,10 +35,7 @@ Effect<Dim> hydro_core(TimestepFactors factors) {
     e.requires_input = {F::position, F::velocity, F::mass, F::smoothing_length};
     e.owns = {F::velocity_half, F::velocity_pred, F::acceleration, F::density,
               F::omega,         F::vsig_max,      F::inv_h,        F::inv_omega_rho2};
-    const FieldSet kinematics{F::position, F::velocity_pred, F::mass,     F::smoothing_length,
-                              F::density,  F::omega,         F::pressure, F::sound_speed,
-                              F::inv_h,    F::inv_omega_rho2};
-    e.force_pairs = {kinematics, kinematics, {F::acceleration, F::vsig_max}};
+    e.pair_terms.push_back(declare_pair_term("pressure force", PressureForce{}));
     e.evolved = {{F::velocity, F::velocity_half, F::velocity_pred, F::acceleration}};
 
     const Access momentum{{F::velocity, F::mass}, {}, {}};
@@ -126,8 +124,7 @@ Effect<Dim> adiabatic_gas(Adiabatic eos) {
     e.owns = {F::internal_energy_half, F::internal_energy_pred, F::dudt, F::pressure,
               F::sound_speed};
     e.hooks.push_back(detail::eos_hook<Dim>(AdiabaticEos{eos.gamma}, F::internal_energy_pred));
-    e.force_pairs.writes = {F::dudt};
-    e.configure_force_walk = [](ForceWalkOptions& o) { o.energy = true; };
+    e.pair_terms.push_back(declare_pair_term("PdV work", PdVWork{}));
     e.evolved = {{F::internal_energy, F::internal_energy_half, F::internal_energy_pred, F::dudt}};
     e.diagnostics.push_back({"thermal",
                              Reduce::sum,

@@ -90,8 +90,7 @@ Effect<Dim> ideal_mhd() {
                                    brho[i] = B[i] / rho[i];
                            }
                        }});
-    e.force_pairs = {{F::B, F::signal_speed}, {F::B, F::signal_speed}, {F::dBrho_dt}};
-    e.configure_force_walk = [](ForceWalkOptions& o) { o.mhd = true; };
+    e.pair_terms.push_back(declare_pair_term("Maxwell stress and induction", MagneticForce{}));
     e.force_terms.push_back({{{}, {}, {F::div_B}}, [](const FieldView& v) {
                                  double* divb = v.write(F::div_B);
                                  return [=](std::size_t i, const HydroForce<Dim>& f) {
@@ -180,8 +179,8 @@ Effect<Dim> resistivity(const ResistivitySwitch& sw, ResistiveSignal signal) {
     Effect<Dim> e;
     e.name = "resistivity (" + switch_name(sw) + ")";
     e.owns = {F::alpha_B};
-    e.force_pairs = {{F::alpha_B}, {F::alpha_B}, {}};
-    e.configure_force_walk = [signal](ForceWalkOptions& o) { o.signal = signal; };
+    e.pair_terms.push_back(
+        declare_pair_term("artificial resistivity", ArtificialResistivity{signal}));
     using Tensor = std::array<std::array<double, 3>, 3>;
     if (const auto* c = std::get_if<ResistivityConst>(&sw)) {
         e.initial_values = {{F::alpha_B, c->alpha_B}};
@@ -280,11 +279,7 @@ Effect<Dim> divergence_cleaning(double sigma, double clean_factor, double couran
     Effect<Dim> e;
     e.name = "divergence cleaning";
     e.owns = {F::psi_ch, F::psi_ch_half, F::psi_ch_pred, F::dpsi_dt};
-    e.force_pairs = {{F::psi_ch_pred}, {F::psi_ch_pred}, {}};
-    e.configure_force_walk = [clean_factor](ForceWalkOptions& o) {
-        o.cleaning = true;
-        o.clean_factor = clean_factor;
-    };
+    e.pair_terms.push_back(declare_pair_term("cleaning force", CleaningForce{clean_factor}));
     const Access speed{{F::smoothing_length, F::sound_speed, F::B, F::density}, {}, {}};
     auto cleaning_speed = [clean_factor](const FieldView& v) {
         const double* cs = v.own(F::sound_speed);

@@ -6,6 +6,7 @@
 
 #include "physics/effect.hpp"
 #include "physics/gradients.hpp"
+#include "physics/hydro.hpp"
 #include "physics/kernels.hpp"
 #include "physics/switch_gradients.hpp"
 #include "physics/switches.hpp"
@@ -134,8 +135,8 @@ Effect<Dim> viscosity(const ViscositySwitch& sw, const AnyKernel& kernel, double
     Effect<Dim> e;
     e.name = "viscosity (" + switch_name(sw) + ")";
     e.owns = {F::alpha_visc};
-    e.force_pairs = {{F::alpha_visc}, {F::alpha_visc}, {}};
-    e.configure_force_walk = [beta](ForceWalkOptions& o) { o.beta = beta; };
+    e.pair_terms.push_back(
+        declare_pair_term("artificial viscosity", ArtificialViscosity{beta, mhd}));
     const SwitchSignal signal{mhd};
     std::visit(
         [&](const auto& s) {

@@ -22,7 +22,8 @@ constexpr double v0 = 1e-2, u0 = 1.0, du = 1e-2, gamma_ = 5.0 / 3.0;
 // v = v0 (sin kx, sin kx, cos kx): div v = v0 k cos kx, curl v = v0 k (0, sin kx, cos kx)
 // u = u0 + du sin kx on uniform density: a = -(gamma-1) du k cos kx xhat,
 // du/dt = -(gamma-1) u div v.
-std::unique_ptr<engine::Simulation<3>> lattice_run(int n) {
+std::unique_ptr<engine::Simulation<3>>
+lattice_run(int n, engine::ViscositySwitch viscosity = engine::ViscosityMM97{{0.0, 0.0, 0.1}}) {
     constexpr int cross = 8; // periodic cross-section wider than two search radii
     auto p = testing_support::cubic_lattice(n, 1.0, 1.2, {}, cross, cross);
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -36,7 +37,7 @@ std::unique_ptr<engine::Simulation<3>> lattice_run(int n) {
     scene.box = testing_support::slab_box(n, cross, cross);
     scene.eos = engine::Adiabatic{gamma_};
     // A switch held at alpha = 0: no dissipation, but the gradient walk sums div v.
-    scene.viscosity = engine::ViscosityMM97{{0.0, 0.0, 0.1}};
+    scene.viscosity = viscosity;
     scene.numerics.beta = 0.0;
     auto sim = std::make_unique<engine::Simulation<3>>(scene, std::move(p));
     sim->initialise();
@@ -82,30 +83,23 @@ TEST_F(LatticeDerivatives, DivergenceOfVelocity) {
     EXPECT_LT(e, 1e-3);
 }
 
-TEST_F(LatticeDerivatives, CurlOfVelocity) {
-    // No engine stage needs curl v; physics::velocity_gradient on the engine's state.
+// The Cullen-Dehnen gradient stage's shear S:S, S the trace-free symmetric part
+// of grad v. Here grad v has only its x column, v0 k (cos, cos, -sin) kx, so
+// S:S = (7/6) (v0 k cos kx)^2 + (v0 k sin kx)^2 / 2. The corrected gradients are
+// exact for linear fields: the error is of order (k h)^2 = 3.5e-3.
+TEST(LatticeShear, CullenDehnenShearOfVelocity) {
+    constexpr int n = 64;
+    auto sim = lattice_run(n, engine::ViscosityCD10{{0.0, 0.0, 0.1}});
     const auto& p = sim->particles();
-    physics::HydroInputs<3> in;
-    for (int d = 0; d < 3; ++d) {
-        in.x[d] = p.col(Field::position, d);
-        in.v[d] = p.col(Field::velocity_pred, d);
-    }
-    in.m = p.col(Field::mass);
-    in.h = p.col(Field::smoothing_length);
-    in.rho = p.col(Field::density);
-    in.omega = p.col(Field::omega);
-    in.wrap = physics::PeriodicWrap<3>(sim->scene().box.periods());
-    double e[3] = {0, 0, 0};
+    const double* x = p.col(Field::position, 0);
+    const double* shear2 = p.col(Field::shear2);
+    const double scale = v0 * k * v0 * k;
+    double e = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        const auto nb = sim->neighbours().of(i);
-        const auto g =
-            physics::velocity_gradient<3, physics::CubicSpline>(i, nb.data(), nb.size(), in);
-        e[0] = std::max(e[0], std::fabs(g.curl_v[0]));
-        e[1] = std::max(e[1], std::fabs(g.curl_v[1] - v0 * k * std::sin(k * x(i))));
-        e[2] = std::max(e[2], std::fabs(g.curl_v[2] - v0 * k * std::cos(k * x(i))));
+        const double c = v0 * k * std::cos(k * x[i]), s = v0 * k * std::sin(k * x[i]);
+        e = std::max(e, std::fabs(shear2[i] - (7.0 / 6.0 * c * c + 0.5 * s * s)) / scale);
     }
-    for (int c = 0; c < 3; ++c)
-        EXPECT_LT(e[c] / (v0 * k), 1.5e-3) << "component " << c;
+    EXPECT_LT(e, 1e-2);
 }
 
 TEST_F(LatticeDerivatives, PressureForce) {

@@ -5,6 +5,7 @@
 // particles per wavelength (see test_derivatives.cpp for why).
 #include "physics/mhd.hpp"
 #include "support/lattice.hpp"
+#include "support/reference_sums.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -69,26 +70,6 @@ double max_error(const engine::Simulation<3>& sim, Field f, int c,
 
 constexpr double d = 0.1; // perturbation amplitude
 
-// The reference gradient of physics/mhd.hpp on the simulation's state (curl B
-// and the symmetric div B, which no engine stage stores).
-physics::MagneticGradient reference_gradient(const engine::Simulation<3>& sim, std::size_t i) {
-    const auto& p = sim.particles();
-    physics::HydroInputs<3> in;
-    for (int axis = 0; axis < 3; ++axis)
-        in.x[axis] = p.col(Field::position, axis);
-    in.m = p.col(Field::mass);
-    in.h = p.col(Field::smoothing_length);
-    in.rho = p.col(Field::density);
-    in.omega = p.col(Field::omega);
-    in.wrap = physics::PeriodicWrap<3>(sim.scene().box.periods());
-    physics::MhdInputs mhd;
-    for (int c = 0; c < 3; ++c)
-        mhd.B[c] = p.col(Field::B, c);
-    in.mhd = &mhd;
-    const auto nb = sim.neighbours().of(i);
-    return physics::magnetic_gradient<3, physics::CubicSpline>(i, nb.data(), nb.size(), in);
-}
-
 TEST(MhdDerivatives, DivergenceCurlAndGradientOfB) {
     // B = d (sin kx, sin kx, cos kx): div B = d k cos kx, curl B = d k (0, sin kx, cos kx),
     // |grad B| = d k sqrt(2 cos^2 kx + sin^2 kx).
@@ -112,19 +93,24 @@ TEST(MhdDerivatives, DivergenceCurlAndGradientOfB) {
                   },
                   s),
               1e-3);
+    // The symmetric divergence (a reference sum) agrees with the difference one
+    // on uniform density.
     const auto& p = sim->particles();
-    double curl_err = 0, sym_err = 0;
+    double sym_err = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double x = p.col(Field::position, 0)[i];
-        const auto g = reference_gradient(*sim, i);
-        curl_err =
-            std::max({curl_err, std::fabs(g.curl[0]), std::fabs(g.curl[1] - s * std::sin(k * x)),
-                      std::fabs(g.curl[2] - s * std::cos(k * x))});
-        // The symmetric divergence agrees with the difference one on uniform density.
-        sym_err = std::max(sym_err, std::fabs(g.div_sym - s * std::cos(k * x)));
+        const auto g = testing_support::reference_div_b<3, physics::CubicSpline>(*sim, i);
+        sym_err = std::max(sym_err, std::fabs(g.symmetric - s * std::cos(k * x)));
     }
-    EXPECT_LT(curl_err / s, 1e-3);
     EXPECT_LT(sym_err / s, 2e-3);
+    // curl B through the engine's one use of it, the PM05 source max(|div B|, |curl B|):
+    // |curl B| = d k everywhere, never below |div B| = d k |cos kx|.
+    auto pm05 = ideal();
+    pm05.resistivity = engine::ResistivityPM05{};
+    const auto with_pm05 = lattice_mhd(f, pm05);
+    EXPECT_LT(max_error(
+                  *with_pm05, Field::pm05_source, 0, [&](double) { return s; }, s),
+              1e-3);
 }
 
 TEST(MhdDerivatives, InductionEquation) {

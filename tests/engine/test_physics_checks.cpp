@@ -17,6 +17,7 @@
 #include "physics/kernels.hpp"
 #include "physics/mhd.hpp"
 #include "support/lattice.hpp"
+#include "support/reference_sums.hpp"
 
 #include <gtest/gtest.h>
 
@@ -33,26 +34,6 @@ namespace {
 using engine::Field;
 using Kernel = physics::CubicSpline; // NumericsConfig's default kernel
 constexpr double gamma_ = 5.0 / 3.0;
-
-// The hydro state of the last force evaluation, as the physics functions read it.
-template <int Dim>
-physics::HydroInputs<Dim> state_of(const engine::Simulation<Dim>& sim) {
-    const auto& p = sim.particles();
-    physics::HydroInputs<Dim> in;
-    for (int d = 0; d < Dim; ++d)
-        in.x[d] = p.col(Field::position, d);
-    for (int d = 0; d < p.velocity_components(); ++d)
-        in.v[d] = p.col(Field::velocity_pred, d);
-    in.m = p.col(Field::mass);
-    in.h = p.col(Field::smoothing_length);
-    in.rho = p.col(Field::density);
-    in.omega = p.col(Field::omega);
-    in.P = p.col(Field::pressure);
-    in.cs = p.col(Field::sound_speed);
-    in.alpha = p.col(Field::alpha_visc);
-    in.wrap = physics::PeriodicWrap<Dim>(sim.scene().box.periods());
-    return in;
-}
 
 engine::MhdConfig ideal_mhd() {
     engine::MhdConfig m;
@@ -126,20 +107,12 @@ TEST_P(TensileCorrection, RemovesFBetaTimesBDivBSymOverRho) {
     const auto& b = off->particles();
     ASSERT_EQ(a.ids(), b.ids());
 
-    auto in = state_of(*on);
-    physics::MhdInputs mhd;
-    for (int c = 0; c < 3; ++c)
-        mhd.B[c] = a.col(Field::B, c);
-    in.mhd = &mhd;
-    const auto& lists = on->neighbours();
-
     double beta_min = 1e300, beta_max = 0, f_min = 1e300, f_max = -1e300;
     double worst = 0, worst_raw_diff = 0, scale = 0, divb_err = 0, sym_vs_diff = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
-        const auto nb = lists.of(i);
-        const auto g = physics::magnetic_gradient<3, Kernel>(i, nb.data(), nb.size(), in);
-        const double div_sym = g.div_sym;
-        sym_vs_diff = std::max(sym_vs_diff, std::fabs(g.div_sym - g.div_diff));
+        const auto g = testing_support::reference_div_b<3, Kernel>(*on, i);
+        const double div_sym = g.symmetric;
+        sym_vs_diff = std::max(sym_vs_diff, std::fabs(g.symmetric - g.difference));
         const double x = a.col(Field::position, 0)[i];
         divb_err = std::max(divb_err, std::fabs(div_sym - dB * kwave * std::cos(kwave * x)));
         double B[3], B2 = 0;
@@ -390,15 +363,11 @@ TEST(PhysicsChecks, CullenDehnenStaysOffInTheGreshoVortex) {
         worst.max = std::max(worst.max, a.max);
     }
     const auto last = alpha_in_vortex(sim);
-    // |div v| noise the limiter has to see through (standard SPH estimate).
-    const auto in = state_of(sim);
+    // |div v| noise the limiter has to see through (its own corrected estimate).
+    const double* div_c = sim.particles().col(Field::div_v_corrected);
     double divv = 0;
-    for (std::size_t i = 0; i < sim.particles().size(); ++i) {
-        const auto nb = sim.neighbours().of(i);
-        divv = std::max(
-            divv,
-            std::fabs(physics::velocity_gradient<2, Kernel>(i, nb.data(), nb.size(), in).div_v));
-    }
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+        divv = std::max(divv, std::fabs(div_c[i]));
     std::printf("Gresho %d^2, %d steps to t = %.4f: mean alpha (r < 0.4) %.3e at the end, "
                 "largest mean %.3e, largest alpha %.3e; max |div v| %.3f (vorticity 10)\n",
                 vortex_n, vortex_steps, sim.time(), last.mean, worst.mean, worst.max, divv);

@@ -1,0 +1,280 @@
+// The shared force walk: one pair geometry per pair, and a compile-time fold
+// of the scene's pair terms over it (physics/pair_term.hpp). Per particle, one
+// gather-only loop over the interaction list sums every term; then each term
+// finishes, the shared derivatives are stored, and the effects' own-particle
+// terms run.
+//
+// The loop keeps GCC's vectoriser: every per-pair value is a local computed
+// by value, the sums are named scalars in the simd reduction (a fixed file of
+// them; those no term fills are dead and removed), and sums a term does not
+// fill are -0.0, which x + (-0.0) = x folds away exactly.
+#pragma once
+
+#include "physics/effect.hpp"
+#include "physics/math.hpp"
+#include "physics/pair_term.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+namespace engine::passes {
+
+using physics::Field;
+using physics::FieldView;
+
+template <int Dim>
+using BoundForceTerm = std::function<void(std::size_t, const physics::HydroForce<Dim>&)>;
+
+// What the pair geometry reads, at the particle and at its neighbours.
+inline physics::Access pair_geometry_access() {
+    const physics::FieldSet reads{Field::position,      Field::velocity_pred, Field::mass,
+                                  Field::inv_h,         Field::density,       Field::omega,
+                                  Field::inv_omega_rho2};
+    return {reads, reads, {}};
+}
+
+// The columns of the shared pair geometry, bound once per block.
+template <int Dim, int VDim>
+struct PairGeometry {
+    const double *x0, *x1, *x2, *v0, *v1, *v2;
+    const double *m, *inv_h, *rho, *omega, *orho2;
+    physics::PeriodicWrap<Dim> wrap;
+
+    static PairGeometry bind(const FieldView& v, const physics::PeriodicWrap<Dim>& wrap) {
+        auto x = [&](int d) { return v.halo(Field::position, d < Dim ? d : 0); };
+        auto vel = [&](int d) { return v.halo(Field::velocity_pred, d < VDim ? d : 0); };
+        return {x(0),
+                x(1),
+                x(2),
+                vel(0),
+                vel(1),
+                vel(2),
+                v.halo(Field::mass),
+                v.halo(Field::inv_h),
+                v.halo(Field::density),
+                v.halo(Field::omega),
+                v.halo(Field::inv_omega_rho2),
+                wrap};
+    }
+
+    physics::PairOrigin origin(std::size_t i) const {
+        physics::PairOrigin a;
+        a.index = i;
+        a.x[0] = x0[i], a.x[1] = Dim > 1 ? x1[i] : 0.0, a.x[2] = Dim > 2 ? x2[i] : 0.0;
+        a.v[0] = v0[i], a.v[1] = VDim > 1 ? v1[i] : 0.0, a.v[2] = VDim > 2 ? v2[i] : 0.0;
+        a.inv_h = inv_h[i];
+        a.rho = rho[i];
+        a.omega = omega[i];
+        a.inv_omega_rho2 = orho2[i];
+        return a;
+    }
+
+    // fnorm_a: the kernel's normalisation over h_a^(Dim+1).
+    template <class K>
+    [[gnu::always_inline]] physics::Pair pair(const physics::PairOrigin& a, double fnorm_a,
+                                              std::uint32_t j) const {
+        physics::Pair p;
+        p.b = j;
+        p.dx[0] = wrap.apply(a.x[0] - x0[j], 0);
+        if constexpr (Dim > 1) p.dx[1] = wrap.apply(a.x[1] - x1[j], 1);
+        if constexpr (Dim > 2) p.dx[2] = wrap.apply(a.x[2] - x2[j], 2);
+        p.dv[0] = a.v[0] - v0[j];
+        if constexpr (VDim > 1) p.dv[1] = a.v[1] - v1[j];
+        if constexpr (VDim > 2) p.dv[2] = a.v[2] - v2[j];
+        const double r2 = p.dx[0] * p.dx[0] + p.dx[1] * p.dx[1] + p.dx[2] * p.dx[2];
+        p.r = std::sqrt(r2);
+        p.rinv = p.r > 0 ? 1.0 / p.r : 0.0;
+        const double hbinv = inv_h[j];
+        const double qa = p.r * a.inv_h, qb = p.r * hbinv;
+        const bool in_a = qa < K::radius, in_b = qb < K::radius;
+        p.Fa = in_a ? fnorm_a * K::template dshape<Dim>(qa) : 0.0;
+        p.Fb = in_b ? K::template norm<Dim>() * physics::ipow<Dim + 1>(hbinv) *
+                          K::template dshape<Dim>(qb)
+                    : 0.0;
+        p.mb = (in_a || in_b) && p.r > 0 ? m[j] : 0.0;
+        p.Fa_o = p.Fa * a.inv_omega_rho2;
+        p.Fb_o = p.Fb * orho2[j];
+        p.vdotr = (p.dv[0] * p.dx[0] + p.dv[1] * p.dx[1] + p.dv[2] * p.dx[2]) * p.rinv;
+        return p;
+    }
+};
+
+// What a term's pair() returns.
+template <class Term>
+using PairSumOf = decltype(std::declval<const typename Term::Bound&>().pair(
+    std::declval<const typename Term::Bound::A&>(), std::declval<const physics::Pair&>()));
+
+// The fold over the terms Terms... for one kernel and dimension.
+template <int Dim, class K, class... Terms>
+struct ForceWalk {
+    using Bound = std::tuple<typename Terms::Bound...>;
+    using Own = std::tuple<typename Terms::Bound::A...>;
+    using Sums = std::tuple<PairSumOf<Terms>...>;
+    static constexpr int velocity_components = (Terms::outputs.three_velocities || ...) ? 3 : Dim;
+    static constexpr bool energy = (Terms::outputs.evolves_energy || ...);
+    static constexpr bool induction = (Terms::outputs.induction || ...);
+    static constexpr bool signal = (Terms::outputs.signal || ...);
+    static constexpr int own_slots = 8; // the reduction file's private sums
+    static constexpr std::array<int, sizeof...(Terms) + 1> own_offset = [] {
+        constexpr int counts[] = {PairSumOf<Terms>::own_count...};
+        std::array<int, sizeof...(Terms) + 1> o{};
+        for (std::size_t t = 0; t < sizeof...(Terms); ++t)
+            o[t + 1] = o[t] + counts[t];
+        return o;
+    }();
+    static_assert(own_offset[sizeof...(Terms)] <= own_slots,
+                  "the pair terms' private sums exceed the walk's reduction file: raise own_slots");
+    using Geometry = PairGeometry<Dim, velocity_components>;
+
+    // Each shared sum over the terms that fill it; -0.0 where none does.
+    template <class S>
+    [[gnu::always_inline]] static double radial(const S& s) {
+        return radial_of(s, std::index_sequence_for<Terms...>{});
+    }
+    template <std::size_t... I, class S>
+    [[gnu::always_inline]] static double radial_of(const S& s, std::index_sequence<I...>) {
+        return (pick<Terms::outputs.radial>(std::get<I>(s).radial) + ... + -0.0);
+    }
+    template <int C, class S, std::size_t... I>
+    [[gnu::always_inline]] static double accel(const S& s, std::index_sequence<I...>) {
+        return (pick<Terms::outputs.accel>(std::get<I>(s).accel[C]) + ... + -0.0);
+    }
+    template <class S, std::size_t... I>
+    [[gnu::always_inline]] static double dudt(const S& s, std::index_sequence<I...>) {
+        return (pick<Terms::outputs.dudt>(std::get<I>(s).dudt) + ... + -0.0);
+    }
+    template <int C, class S, std::size_t... I>
+    [[gnu::always_inline]] static double induction_sum(const S& s, std::index_sequence<I...>) {
+        return (pick<Terms::outputs.induction>(std::get<I>(s).dBrho_dt[C]) + ... + -0.0);
+    }
+    template <class S, std::size_t... I>
+    [[gnu::always_inline]] static double vsig(const S& s, std::index_sequence<I...>) {
+        double m = 0;
+        ((m = Terms::outputs.signal && std::get<I>(s).vsig > m ? std::get<I>(s).vsig : m), ...);
+        return m;
+    }
+    template <bool Filled>
+    [[gnu::always_inline]] static double pick(double x) {
+        if constexpr (Filled)
+            return x;
+        else
+            return -0.0;
+    }
+    // Private sum K of the reduction file: term t's own[K - offset_t], -0.0 past the last.
+    template <int K2, std::size_t T = 0, class S>
+    [[gnu::always_inline]] static double own_slot(const S& s) {
+        if constexpr (T == sizeof...(Terms))
+            return -0.0;
+        else if constexpr (K2 < own_offset[T + 1])
+            return std::get<T>(s).own[K2 - own_offset[T]];
+        else
+            return own_slot<K2, T + 1>(s);
+    }
+
+    template <std::size_t... I>
+    [[gnu::always_inline]] static Sums
+    pair_sums(const Bound& b, const Own& own, const physics::Pair& p, std::index_sequence<I...>) {
+        return {std::get<I>(b).pair(std::get<I>(own), p)...};
+    }
+    template <std::size_t... I>
+    static Own own_of(const Bound& b, const physics::PairOrigin& a, std::index_sequence<I...>) {
+        return {std::get<I>(b).own(a)...};
+    }
+    template <std::size_t... I>
+    static void finish(const Bound& b, const Own& own, const physics::PairOrigin& a,
+                       const double* sums, physics::HydroForce<Dim>& f, std::index_sequence<I...>) {
+        (std::get<I>(b).finish(std::get<I>(own), a, sums + own_offset[I], f), ...);
+    }
+
+    // Particle i's shared derivatives and by-products from its interaction list.
+    static physics::HydroForce<Dim> particle(std::size_t i, const std::uint32_t* nbr,
+                                             std::size_t nn, const Geometry& geometry,
+                                             const Bound& bound) {
+        constexpr auto terms = std::index_sequence_for<Terms...>{};
+        // Local copies, so that the loop reads every column pointer from a register.
+        const Geometry g = geometry;
+        const Bound b = bound;
+        const physics::PairOrigin a = g.origin(i);
+        const Own own = own_of(b, a, terms);
+        const double fnorm_a = K::template norm<Dim>() * physics::ipow<Dim + 1>(a.inv_h);
+        double a0 = 0, a1 = 0, a2 = 0, du = 0, dB0 = 0, dB1 = 0, dB2 = 0, vs = 0;
+        double o0 = 0, o1 = 0, o2 = 0, o3 = 0, o4 = 0, o5 = 0, o6 = 0, o7 = 0;
+#pragma omp simd reduction(+ : a0, a1, a2, du, dB0, dB1, dB2, o0, o1, o2, o3, o4, o5, o6, o7) \
+    reduction(max : vs)
+        for (std::size_t k = 0; k < nn; ++k) {
+            const physics::Pair p = g.template pair<K>(a, fnorm_a, nbr[k]);
+            const Sums s = pair_sums(b, own, p, terms);
+            const double rr = radial(s) * p.rinv;
+            a0 += rr * p.dx[0] + accel<0>(s, terms);
+            a1 += (Dim > 1 ? rr * p.dx[1] : -0.0) + accel<1>(s, terms);
+            a2 += (Dim > 2 ? rr * p.dx[2] : -0.0) + accel<2>(s, terms);
+            du += dudt(s, terms);
+            dB0 += induction_sum<0>(s, terms);
+            dB1 += induction_sum<1>(s, terms);
+            dB2 += induction_sum<2>(s, terms);
+            const double v = vsig(s, terms);
+            vs = v > vs ? v : vs;
+            o0 += own_slot<0>(s);
+            o1 += own_slot<1>(s);
+            o2 += own_slot<2>(s);
+            o3 += own_slot<3>(s);
+            o4 += own_slot<4>(s);
+            o5 += own_slot<5>(s);
+            o6 += own_slot<6>(s);
+            o7 += own_slot<7>(s);
+        }
+        physics::HydroForce<Dim> f;
+        f.a[0] = a0, f.a[1] = a1, f.a[2] = a2;
+        f.dudt = du;
+        f.dBrho_dt[0] = dB0, f.dBrho_dt[1] = dB1, f.dBrho_dt[2] = dB2;
+        f.vsig_max = vs;
+        const double sums[own_slots] = {o0, o1, o2, o3, o4, o5, o6, o7};
+        finish(b, own, a, sums, f, terms);
+        return f;
+    }
+
+    // What the walk itself stores, beside what its terms read.
+    static physics::Access store_access() {
+        physics::FieldSet writes{Field::acceleration};
+        if (energy) writes.set(Field::dudt);
+        if (induction) writes.set(Field::dBrho_dt);
+        if (signal) writes.set(Field::vsig_max);
+        return {{}, {}, writes};
+    }
+
+    // Every active particle of the block: the walk, its stores, then the own-particle terms.
+    static void block(const physics::BlockContext<Dim>& ctx, const FieldView& geometry_view,
+                      const FieldView& store_view, const Bound& bound,
+                      const std::vector<BoundForceTerm<Dim>>& own_terms) {
+        constexpr int nv = velocity_components;
+        const Geometry geometry = Geometry::bind(geometry_view, ctx.wrap);
+        std::array<double*, 3> acc{}, dB{};
+        for (int d = 0; d < nv; ++d)
+            acc[d] = store_view.write(Field::acceleration, d);
+        if constexpr (induction)
+            for (int c = 0; c < 3; ++c)
+                dB[c] = store_view.write(Field::dBrho_dt, c);
+        double* dudt_out = energy ? store_view.write(Field::dudt) : nullptr;
+        double* vsig_out = signal ? store_view.write(Field::vsig_max) : nullptr;
+        for (const std::uint32_t i : ctx.active) {
+            const auto nb = ctx.neighbours(i);
+            const auto f = particle(i, nb.data(), nb.size(), geometry, bound);
+            for (int d = 0; d < nv; ++d)
+                acc[d][i] = f.a[d];
+            if constexpr (induction)
+                for (int c = 0; c < 3; ++c)
+                    dB[c][i] = f.dBrho_dt[c];
+            if constexpr (energy) dudt_out[i] = f.dudt;
+            if constexpr (signal) vsig_out[i] = f.vsig_max;
+            for (const auto& term : own_terms)
+                term(i, f);
+        }
+    }
+};
+
+} // namespace engine::passes
