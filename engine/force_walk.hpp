@@ -31,23 +31,29 @@ template <int Dim>
 using BoundForceTerm = std::function<void(std::size_t, const physics::HydroForce<Dim>&)>;
 
 // What the pair geometry reads, at the particle and at its neighbours.
-inline physics::Access pair_geometry_access() {
-    const physics::FieldSet reads{Field::position,      Field::velocity_pred, Field::mass,
-                                  Field::inv_h,         Field::density,       Field::omega,
-                                  Field::inv_omega_rho2};
+inline physics::Access pair_geometry_access(bool mhd) {
+    physics::FieldSet reads{Field::position, Field::velocity_pred, Field::mass,
+                            Field::inv_h,    Field::density,       Field::omega,
+                            Field::pressure, Field::inv_omega_rho2};
+    reads |= mhd ? physics::FieldSet{Field::signal_speed, Field::B}
+                 : physics::FieldSet{Field::sound_speed};
     return {reads, reads, {}};
 }
 
 // The columns of the shared pair geometry, bound once per block.
-template <int Dim, int VDim>
+// Mhd: three velocity components in any dimension, the fast speed as the
+// signal speed, and B gathered.
+template <int Dim, bool Mhd>
 struct PairGeometry {
+    static constexpr int VDim = Mhd ? 3 : Dim;
     const double *x0, *x1, *x2, *v0, *v1, *v2;
-    const double *m, *inv_h, *rho, *omega, *orho2;
+    const double *m, *inv_h, *rho, *omega, *orho2, *P, *vw, *B0, *B1, *B2;
     physics::PeriodicWrap<Dim> wrap;
 
     static PairGeometry bind(const FieldView& v, const physics::PeriodicWrap<Dim>& wrap) {
         auto x = [&](int d) { return v.halo(Field::position, d < Dim ? d : 0); };
         auto vel = [&](int d) { return v.halo(Field::velocity_pred, d < VDim ? d : 0); };
+        auto B = [&](int c) { return Mhd ? v.halo(Field::B, c) : nullptr; };
         return {x(0),
                 x(1),
                 x(2),
@@ -59,6 +65,11 @@ struct PairGeometry {
                 v.halo(Field::density),
                 v.halo(Field::omega),
                 v.halo(Field::inv_omega_rho2),
+                v.halo(Field::pressure),
+                v.halo(Mhd ? Field::signal_speed : Field::sound_speed),
+                B(0),
+                B(1),
+                B(2),
                 wrap};
     }
 
@@ -100,6 +111,10 @@ struct PairGeometry {
         p.Fa_o = p.Fa * a.inv_omega_rho2;
         p.Fb_o = p.Fb * orho2[j];
         p.vdotr = (p.dv[0] * p.dx[0] + p.dv[1] * p.dx[1] + p.dv[2] * p.dx[2]) * p.rinv;
+        p.rho_b = rho[j];
+        p.P_b = P[j];
+        p.vw_b = vw[j];
+        if constexpr (Mhd) p.B_b[0] = B0[j], p.B_b[1] = B1[j], p.B_b[2] = B2[j];
         return p;
     }
 };
@@ -114,8 +129,8 @@ template <int Dim, class K, class... Terms>
 struct ForceWalk {
     using Bound = std::tuple<typename Terms::Bound...>;
     using Own = std::tuple<typename Terms::Bound::A...>;
-    using Sums = std::tuple<PairSumOf<Terms>...>;
-    static constexpr int velocity_components = (Terms::outputs.three_velocities || ...) ? 3 : Dim;
+    static constexpr bool mhd = (Terms::outputs.magnetic || ...);
+    static constexpr int velocity_components = mhd ? 3 : Dim;
     static constexpr bool energy = (Terms::outputs.evolves_energy || ...);
     static constexpr bool induction = (Terms::outputs.induction || ...);
     static constexpr bool signal = (Terms::outputs.signal || ...);
@@ -129,58 +144,39 @@ struct ForceWalk {
     }();
     static_assert(own_offset[sizeof...(Terms)] <= own_slots,
                   "the pair terms' private sums exceed the walk's reduction file: raise own_slots");
-    using Geometry = PairGeometry<Dim, velocity_components>;
+    using Geometry = PairGeometry<Dim, mhd>;
 
-    // Each shared sum over the terms that fill it; -0.0 where none does.
-    template <class S>
-    [[gnu::always_inline]] static double radial(const S& s) {
-        return radial_of(s, std::index_sequence_for<Terms...>{});
-    }
-    template <std::size_t... I, class S>
-    [[gnu::always_inline]] static double radial_of(const S& s, std::index_sequence<I...>) {
-        return (pick<Terms::outputs.radial>(std::get<I>(s).radial) + ... + -0.0);
-    }
-    template <int C, class S, std::size_t... I>
-    [[gnu::always_inline]] static double accel(const S& s, std::index_sequence<I...>) {
-        return (pick<Terms::outputs.accel>(std::get<I>(s).accel[C]) + ... + -0.0);
-    }
-    template <class S, std::size_t... I>
-    [[gnu::always_inline]] static double dudt(const S& s, std::index_sequence<I...>) {
-        return (pick<Terms::outputs.dudt>(std::get<I>(s).dudt) + ... + -0.0);
-    }
-    template <int C, class S, std::size_t... I>
-    [[gnu::always_inline]] static double induction_sum(const S& s, std::index_sequence<I...>) {
-        return (pick<Terms::outputs.induction>(std::get<I>(s).dBrho_dt[C]) + ... + -0.0);
-    }
-    template <class S, std::size_t... I>
-    [[gnu::always_inline]] static double vsig(const S& s, std::index_sequence<I...>) {
-        double m = 0;
-        ((m = Terms::outputs.signal && std::get<I>(s).vsig > m ? std::get<I>(s).vsig : m), ...);
-        return m;
-    }
-    template <bool Filled>
-    [[gnu::always_inline]] static double pick(double x) {
-        if constexpr (Filled)
-            return x;
-        else
-            return -0.0;
-    }
-    // Private sum K of the reduction file: term t's own[K - offset_t], -0.0 past the last.
-    template <int K2, std::size_t T = 0, class S>
-    [[gnu::always_inline]] static double own_slot(const S& s) {
-        if constexpr (T == sizeof...(Terms))
-            return -0.0;
-        else if constexpr (K2 < own_offset[T + 1])
-            return std::get<T>(s).own[K2 - own_offset[T]];
-        else
-            return own_slot<K2, T + 1>(s);
+    // One pair's sums over every term, carried by value from term to term:
+    // starting from -0.0, the sums no term fills fold away (x + -0.0 = x).
+    struct Running {
+        double radial = -0.0, accel[3] = {-0.0, -0.0, -0.0}, dudt = -0.0;
+        double dBrho_dt[3] = {-0.0, -0.0, -0.0}, vsig = 0;
+        double own[own_slots] = {-0.0, -0.0, -0.0, -0.0, -0.0, -0.0, -0.0, -0.0};
+    };
+    template <std::size_t I>
+    [[gnu::always_inline]] static Running add_terms(const Bound& b, const Own& own,
+                                                    const physics::Pair& p, Running acc) {
+        if constexpr (I == sizeof...(Terms)) {
+            return acc;
+        } else {
+            using T = std::tuple_element_t<I, std::tuple<Terms...>>;
+            constexpr physics::PairOutputs out = T::outputs;
+            const auto s = std::get<I>(b).pair(std::get<I>(own), p);
+            if constexpr (out.radial) acc.radial += s.radial;
+            if constexpr (out.accel)
+                for (int c = 0; c < 3; ++c)
+                    acc.accel[c] += s.accel[c];
+            if constexpr (out.dudt) acc.dudt += s.dudt;
+            if constexpr (out.induction)
+                for (int c = 0; c < 3; ++c)
+                    acc.dBrho_dt[c] += s.dBrho_dt[c];
+            if constexpr (out.signal) acc.vsig = s.vsig > acc.vsig ? s.vsig : acc.vsig;
+            for (int k = 0; k < s.own_count; ++k)
+                acc.own[own_offset[I] + k] = s.own[k];
+            return add_terms<I + 1>(b, own, p, acc);
+        }
     }
 
-    template <std::size_t... I>
-    [[gnu::always_inline]] static Sums
-    pair_sums(const Bound& b, const Own& own, const physics::Pair& p, std::index_sequence<I...>) {
-        return {std::get<I>(b).pair(std::get<I>(own), p)...};
-    }
     template <std::size_t... I>
     static Own own_of(const Bound& b, const physics::PairOrigin& a, std::index_sequence<I...>) {
         return {std::get<I>(b).own(a)...};
@@ -208,25 +204,24 @@ struct ForceWalk {
     reduction(max : vs)
         for (std::size_t k = 0; k < nn; ++k) {
             const physics::Pair p = g.template pair<K>(a, fnorm_a, nbr[k]);
-            const Sums s = pair_sums(b, own, p, terms);
-            const double rr = radial(s) * p.rinv;
-            a0 += rr * p.dx[0] + accel<0>(s, terms);
-            a1 += (Dim > 1 ? rr * p.dx[1] : -0.0) + accel<1>(s, terms);
-            a2 += (Dim > 2 ? rr * p.dx[2] : -0.0) + accel<2>(s, terms);
-            du += dudt(s, terms);
-            dB0 += induction_sum<0>(s, terms);
-            dB1 += induction_sum<1>(s, terms);
-            dB2 += induction_sum<2>(s, terms);
-            const double v = vsig(s, terms);
-            vs = v > vs ? v : vs;
-            o0 += own_slot<0>(s);
-            o1 += own_slot<1>(s);
-            o2 += own_slot<2>(s);
-            o3 += own_slot<3>(s);
-            o4 += own_slot<4>(s);
-            o5 += own_slot<5>(s);
-            o6 += own_slot<6>(s);
-            o7 += own_slot<7>(s);
+            const Running s = add_terms<0>(b, own, p, Running{});
+            const double rr = s.radial * p.rinv;
+            a0 += rr * p.dx[0] + s.accel[0];
+            a1 += (Dim > 1 ? rr * p.dx[1] : -0.0) + s.accel[1];
+            a2 += (Dim > 2 ? rr * p.dx[2] : -0.0) + s.accel[2];
+            du += s.dudt;
+            dB0 += s.dBrho_dt[0];
+            dB1 += s.dBrho_dt[1];
+            dB2 += s.dBrho_dt[2];
+            vs = s.vsig > vs ? s.vsig : vs;
+            o0 += s.own[0];
+            o1 += s.own[1];
+            o2 += s.own[2];
+            o3 += s.own[3];
+            o4 += s.own[4];
+            o5 += s.own[5];
+            o6 += s.own[6];
+            o7 += s.own[7];
         }
         physics::HydroForce<Dim> f;
         f.a[0] = a0, f.a[1] = a1, f.a[2] = a2;

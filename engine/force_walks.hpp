@@ -64,7 +64,8 @@ using BuiltForceWalks = std::tuple<
 // the order of the declarations given to find_force_walk.
 template <int Dim>
 struct ForceWalkRunner {
-    physics::Access store;
+    physics::Access geometry; // what the shared pair geometry reads
+    physics::Access store;    // what the walk itself stores
     std::function<void(const physics::BlockContext<Dim>&, const physics::FieldView& geometry,
                        const physics::FieldView& store,
                        const std::vector<physics::FieldView>& term_views,

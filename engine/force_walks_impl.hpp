@@ -38,6 +38,7 @@ ForceWalkRunner<Dim> runner(std::vector<const physics::PairTermDeclaration*> dec
                             std::index_sequence<I...>) {
     using Walk = passes::ForceWalk<Dim, K, Terms...>;
     ForceWalkRunner<Dim> r;
+    r.geometry = passes::pair_geometry_access(Walk::mhd);
     r.store = Walk::store_access();
     r.run = [decls, order](const physics::BlockContext<Dim>& ctx,
                            const physics::FieldView& geometry, const physics::FieldView& store,

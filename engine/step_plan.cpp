@@ -220,7 +220,7 @@ std::vector<Stage> StepPlan<Dim>::stages() {
         s_.kernel);
     // Every pair term in one walk, each through its effect's view, then the own-particle terms.
     {
-        std::vector<Participant> who{{"pair geometry", passes::pair_geometry_access()}};
+        std::vector<Participant> who{{"pair geometry", force_walk_.geometry}};
         std::vector<FieldView> term_views;
         for (const auto& e : effects_)
             for (const auto& t : e.pair_terms) {
@@ -235,7 +235,7 @@ std::vector<Stage> StepPlan<Dim>::stages() {
                 who.push_back({e.name + " (forces)", t.access});
                 terms.emplace_back(&t, view(e.name + " (forces)", t.access));
             }
-        const FieldView geometry = view("pair geometry", passes::pair_geometry_access());
+        const FieldView geometry = view("pair geometry", force_walk_.geometry);
         const FieldView store = view("force walk", force_walk_.store);
         st.push_back(
             make_stage("forces", who, [this, geometry, store, term_views, terms](std::size_t b) {

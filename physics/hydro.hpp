@@ -28,7 +28,7 @@ struct PressureForce {
         A own(const PairOrigin& a) const { return {P[a.index] * a.inv_omega_rho2}; }
         [[gnu::always_inline]] PairSum<1> pair(const A& a, const Pair& p) const {
             PairSum<1> s;
-            s.radial = -p.mb * (a.P_o * p.Fa + P[p.b] * p.Fb_o);
+            s.radial = -p.mb * (a.P_o * p.Fa + p.P_b * p.Fb_o);
             s.own[0] = p.mb * p.vdotr * p.Fa;
             return s;
         }
@@ -40,23 +40,20 @@ struct PressureForce {
     Bound bind(const FieldView& v) const { return {v.halo(Field::pressure)}; }
 };
 
-// The energy equation's pressure work, P_a/(Omega_a rho_a^2) sum_b m_b v_ab.rhat F_a;
-// its presence makes the walk store du/dt.
+// The energy equation's pressure work, P_a/(Omega_a rho_a^2) sum_b m_b v_ab.rhat F_a
+// = -(P_a/rho_a) div v_a, from the div v the pressure force sums (first in
+// every walk, so finished before this); its presence makes the walk store du/dt.
 struct PdVWork {
     static constexpr PairOutputs outputs{.evolves_energy = true};
-    Access access() const { return {{Field::pressure}, {}, {Field::dudt}}; }
+    Access access() const { return {{Field::pressure, Field::density}, {}, {Field::dudt}}; }
     struct Bound {
         const double* P;
         struct A {};
         A own(const PairOrigin&) const { return {}; }
-        [[gnu::always_inline]] PairSum<1> pair(const A&, const Pair& p) const {
-            PairSum<1> s;
-            s.own[0] = p.mb * p.vdotr * p.Fa;
-            return s;
-        }
+        [[gnu::always_inline]] PairSum<0> pair(const A&, const Pair&) const { return {}; }
         template <int Dim>
-        void finish(const A&, const PairOrigin& a, const double* sums, HydroForce<Dim>& f) const {
-            f.dudt += P[a.index] * a.inv_omega_rho2 * sums[0];
+        void finish(const A&, const PairOrigin& a, const double*, HydroForce<Dim>& f) const {
+            f.dudt -= P[a.index] / a.rho * f.div_v;
         }
     };
     Bound bind(const FieldView& v) const { return {v.own(Field::pressure)}; }
@@ -84,12 +81,12 @@ struct ArtificialViscosity {
             return {alpha[i] * vw[i], rho[i], vw[i]};
         }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
-            const double vwb = vw[p.b];
+            const double vwb = p.vw_b;
             const double approaching = p.vdotr < 0 ? 1.0 : 0.0;
             const double vsig_a = a.alpha_vw - beta * p.vdotr;
             const double vsig_b = alpha[p.b] * vwb - beta * p.vdotr;
             const double q_a = -0.5 * a.rho * vsig_a * p.vdotr * approaching;
-            const double q_b = -0.5 * rho[p.b] * vsig_b * p.vdotr * approaching;
+            const double q_b = -0.5 * p.rho_b * vsig_b * p.vdotr * approaching;
             PairSum<0> s;
             s.radial = -p.mb * (q_a * p.Fa_o + q_b * p.Fb_o);
             s.dudt = p.mb * q_a * p.Fa_o * p.vdotr;
@@ -128,9 +125,9 @@ struct ArtificialConductivity {
             return {alpha_u[i], u[i], P[i], rho[i], omega[i]};
         }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
-            const std::uint32_t b = p.b;
-            const double rho_bar = 0.5 * (a.rho + rho[b]);
-            const double vsig_u = std::sqrt(std::fabs(a.P - P[b]) / rho_bar);
+            const std::size_t b = p.b;
+            const double rho_bar = 0.5 * (a.rho + p.rho_b);
+            const double vsig_u = std::sqrt(std::fabs(a.P - p.P_b) / rho_bar);
             const double alpha_ub = 0.5 * (a.alpha_u + alpha_u[b]);
             const double F_bar = 0.5 * (p.Fa / a.omega + p.Fb / omega[b]);
             PairSum<0> s;

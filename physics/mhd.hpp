@@ -32,7 +32,7 @@ enum class ResistiveSignal {
 // and both forms of div B as by-products (the cleaning source, the Borve correction).
 struct MagneticForce {
     static constexpr PairOutputs outputs{
-        .radial = true, .accel = true, .induction = true, .three_velocities = true};
+        .radial = true, .accel = true, .induction = true, .magnetic = true};
     Access access() const {
         return {{Field::B}, {Field::B}, {Field::acceleration, Field::dBrho_dt}};
     }
@@ -48,7 +48,7 @@ struct MagneticForce {
         }
         // own: [0] symmetric div B sum, [1] difference div B sum, [2..4] induction.
         [[gnu::always_inline]] PairSum<5> pair(const A& a, const Pair& p) const {
-            const double Bb0 = B0[p.b], Bb1 = B1[p.b], Bb2 = B2[p.b];
+            const double Bb0 = p.B_b[0], Bb1 = p.B_b[1], Bb2 = p.B_b[2];
             const double B2b = Bb0 * Bb0 + Bb1 * Bb1 + Bb2 * Bb2;
             const double Ba_r = (a.B[0] * p.dx[0] + a.B[1] * p.dx[1] + a.B[2] * p.dx[2]) * p.rinv;
             const double Bb_r = (Bb0 * p.dx[0] + Bb1 * p.dx[1] + Bb2 * p.dx[2]) * p.rinv;
@@ -84,14 +84,15 @@ struct MagneticForce {
 // C = 1/2 alpha_B,ab v_sig^B m_b [F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)].
 struct ArtificialResistivity {
     ResistiveSignal signal = ResistiveSignal::cross_velocity;
-    static constexpr PairOutputs outputs{.dudt = true, .induction = true, .three_velocities = true};
+    static constexpr PairOutputs outputs{.dudt = true, .induction = true, .magnetic = true};
     Access access() const {
         const FieldSet reads{Field::alpha_B, Field::B, Field::signal_speed};
         return {reads, reads, {Field::dBrho_dt}};
     }
     struct Bound {
         const double *alpha_B, *B0, *B1, *B2, *vw;
-        bool cross;
+        double cross; // 1: |v_ab x rhat|, 0: the fast speed (a double: a bool read in the loop
+                      // stops it vectorising)
         struct A {
             double alpha_B, B[3], vw;
         };
@@ -100,18 +101,16 @@ struct ArtificialResistivity {
             return {alpha_B[i], {B0[i], B1[i], B2[i]}, vw[i]};
         }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
-            const std::uint32_t b = p.b;
-            double vsig;
-            if (cross) {
-                const double cx = p.dv[1] * p.dx[2] - p.dv[2] * p.dx[1];
-                const double cy = p.dv[2] * p.dx[0] - p.dv[0] * p.dx[2];
-                const double cz = p.dv[0] * p.dx[1] - p.dv[1] * p.dx[0];
-                vsig = std::sqrt(cx * cx + cy * cy + cz * cz) * p.rinv;
-            } else {
-                vsig = 0.5 * (a.vw + vw[b]) + std::fabs(p.vdotr);
-            }
+            const std::size_t b = p.b;
+            // Both forms, then a select: a branch here would stop the loop vectorising.
+            const double cx = p.dv[1] * p.dx[2] - p.dv[2] * p.dx[1];
+            const double cy = p.dv[2] * p.dx[0] - p.dv[0] * p.dx[2];
+            const double cz = p.dv[0] * p.dx[1] - p.dv[1] * p.dx[0];
+            const double v_cross = std::sqrt(cx * cx + cy * cy + cz * cz) * p.rinv;
+            const double v_fast = 0.5 * (a.vw + p.vw_b) + std::fabs(p.vdotr);
+            const double vsig = cross > 0.5 ? v_cross : v_fast;
             const double C = 0.25 * (a.alpha_B + alpha_B[b]) * vsig * p.mb * (p.Fa_o + p.Fb_o);
-            const double e0 = a.B[0] - B0[b], e1 = a.B[1] - B1[b], e2 = a.B[2] - B2[b];
+            const double e0 = a.B[0] - p.B_b[0], e1 = a.B[1] - p.B_b[1], e2 = a.B[2] - p.B_b[2];
             PairSum<0> s;
             s.dBrho_dt[0] = C * e0;
             s.dBrho_dt[1] = C * e1;
@@ -125,7 +124,7 @@ struct ArtificialResistivity {
     Bound bind(const FieldView& v) const {
         return {v.halo(Field::alpha_B),      v.halo(Field::B, 0),
                 v.halo(Field::B, 1),         v.halo(Field::B, 2),
-                v.halo(Field::signal_speed), signal == ResistiveSignal::cross_velocity};
+                v.halo(Field::signal_speed), signal == ResistiveSignal::cross_velocity ? 1.0 : 0.0};
     }
 };
 
@@ -134,7 +133,7 @@ struct ArtificialResistivity {
 // rhat, psi = c_h (psi/c_h), c_h = f v_fast.
 struct CleaningForce {
     double clean_factor = 1.0;
-    static constexpr PairOutputs outputs{.induction = true, .three_velocities = true};
+    static constexpr PairOutputs outputs{.induction = true, .magnetic = true};
     Access access() const {
         const FieldSet reads{Field::psi_ch_pred, Field::signal_speed};
         return {reads, reads, {Field::dBrho_dt}};
@@ -149,7 +148,7 @@ struct CleaningForce {
             return {f * vw[a.index] * psi_ch[a.index] * a.inv_omega_rho2};
         }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
-            const double psi_b = f * vw[p.b] * psi_ch[p.b];
+            const double psi_b = f * p.vw_b * psi_ch[p.b];
             const double g = -p.mb * (a.psi_o * p.Fa + psi_b * p.Fb_o) * p.rinv;
             PairSum<0> s;
             s.dBrho_dt[0] = g * p.dx[0];

@@ -43,9 +43,12 @@ struct PairOrigin {
     double inv_omega_rho2 = 0; // 1 / (Omega_a rho_a^2)
 };
 
-// One pair (a, b), computed once by the walk and read by every term.
+// One pair (a, b), computed once by the walk and read by every term. A term
+// reads the neighbour values below from here, not from its own column: the
+// compiler cannot tell two terms' pointers to one column apart, and would
+// gather the same value twice.
 struct Pair {
-    std::uint32_t b = 0;
+    std::size_t b = 0;        // a full word: padding in a per-pair value stops the loop vectorising
     double dx[3] = {0, 0, 0}; // x_a - x_b, minimum image (zero past the dimension)
     double dv[3] = {0, 0, 0}; // v_a - v_b at the force time (zero past the velocities)
     double r = 0, rinv = 0;   // |dx| and 1/|dx| (0 for r = 0)
@@ -53,6 +56,11 @@ struct Pair {
     double mb = 0;            // m_b; zero where neither support reaches b, so the pair adds nothing
     double Fa_o = 0, Fb_o = 0; // Fa / (Omega_a rho_a^2), Fb / (Omega_b rho_b^2)
     double vdotr = 0;          // v_ab . rhat
+    // Neighbour values several terms read, gathered once: rho_b, P_b, the
+    // signal speed v_w,b (the fast speed in MHD walks, c_s otherwise) and,
+    // in MHD walks, B_b.
+    double rho_b = 0, P_b = 0, vw_b = 0;
+    double B_b[3] = {0, 0, 0};
 };
 
 // What one pair adds to particle a. The shared sums are reduced by the walk
@@ -72,8 +80,8 @@ struct PairSum {
 // Which shared sums a term's PairSum fills (the others are not read).
 struct PairOutputs {
     bool radial = false, accel = false, dudt = false, induction = false, signal = false;
-    bool three_velocities = false; // needs all three velocity components in any dimension (MHD)
-    bool evolves_energy = false;   // the energy equation's own term: the walk stores du/dt
+    bool magnetic = false; // an MHD term: three velocity components in any dimension, B gathered
+    bool evolves_energy = false; // the energy equation's own term: the walk stores du/dt
 };
 
 // The shared derivatives of particle a after its walk, which finishes may

@@ -46,15 +46,15 @@ struct PhysicalViscosity {
         return {reads, reads, {Field::acceleration}};
     }
     struct Bound {
-        const double *rho, *omega;
+        const double* omega;
         double c_v, c_r;
         struct A {
             double inv_rho, inv_omega;
         };
         A own(const PairOrigin& a) const { return {1.0 / a.rho, 1.0 / a.omega}; }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
-            const std::uint32_t b = p.b;
-            const double K = 0.5 * (a.inv_rho + 1.0 / rho[b]);
+            const std::size_t b = p.b;
+            const double K = 0.5 * (a.inv_rho + 1.0 / p.rho_b);
             const double F_bar = 0.5 * (p.Fa * a.inv_omega + p.Fb / omega[b]);
             const double w = p.mb * K * F_bar * p.rinv;
             PairSum<0> s;
@@ -68,9 +68,7 @@ struct PhysicalViscosity {
         template <int Dim>
         void finish(const A&, const PairOrigin&, const double*, HydroForce<Dim>&) const {}
     };
-    Bound bind(const FieldView& v) const {
-        return {v.halo(Field::density), v.halo(Field::omega), c_v, c_r};
-    }
+    Bound bind(const FieldView& v) const { return {v.halo(Field::omega), c_v, c_r}; }
 };
 
 // Ohmic resistivity, constant eta: d(B/rho)/dt = (eta/rho) lap B in the form
@@ -79,7 +77,7 @@ struct PhysicalViscosity {
 //   du_a/dt       -= eta/2 sum_b m_b [F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)] |B_ab|^2 / r.
 struct OhmicResistivity {
     double eta = 0;
-    static constexpr PairOutputs outputs{.dudt = true, .induction = true, .three_velocities = true};
+    static constexpr PairOutputs outputs{.dudt = true, .induction = true, .magnetic = true};
     Access access() const { return {{Field::B}, {Field::B}, {Field::dBrho_dt}}; }
     struct Bound {
         const double *B0, *B1, *B2;
@@ -92,9 +90,8 @@ struct OhmicResistivity {
             return {{B0[i], B1[i], B2[i]}};
         }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
-            const std::uint32_t b = p.b;
             const double C = eta * p.mb * (p.Fa_o + p.Fb_o) * p.rinv;
-            const double e0 = a.B[0] - B0[b], e1 = a.B[1] - B1[b], e2 = a.B[2] - B2[b];
+            const double e0 = a.B[0] - p.B_b[0], e1 = a.B[1] - p.B_b[1], e2 = a.B[2] - p.B_b[2];
             PairSum<0> s;
             s.dBrho_dt[0] = C * e0;
             s.dBrho_dt[1] = C * e1;
