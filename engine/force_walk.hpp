@@ -91,12 +91,14 @@ struct PairGeometry {
                                               std::uint32_t j) const {
         physics::Pair p;
         p.b = j;
+        // Every member assigned one by one: a block initialisation of the
+        // unused ones would keep the pair in memory and stop the loop vectorising.
         p.dx[0] = wrap.apply(a.x[0] - x0[j], 0);
-        if constexpr (Dim > 1) p.dx[1] = wrap.apply(a.x[1] - x1[j], 1);
-        if constexpr (Dim > 2) p.dx[2] = wrap.apply(a.x[2] - x2[j], 2);
+        p.dx[1] = Dim > 1 ? wrap.apply(a.x[1] - x1[j], Dim > 1 ? 1 : 0) : 0.0;
+        p.dx[2] = Dim > 2 ? wrap.apply(a.x[2] - x2[j], Dim > 2 ? 2 : 0) : 0.0;
         p.dv[0] = a.v[0] - v0[j];
-        if constexpr (VDim > 1) p.dv[1] = a.v[1] - v1[j];
-        if constexpr (VDim > 2) p.dv[2] = a.v[2] - v2[j];
+        p.dv[1] = VDim > 1 ? a.v[1] - v1[j] : 0.0;
+        p.dv[2] = VDim > 2 ? a.v[2] - v2[j] : 0.0;
         const double r2 = p.dx[0] * p.dx[0] + p.dx[1] * p.dx[1] + p.dx[2] * p.dx[2];
         p.r = std::sqrt(r2);
         p.rinv = p.r > 0 ? 1.0 / p.r : 0.0;
@@ -114,7 +116,9 @@ struct PairGeometry {
         p.rho_b = rho[j];
         p.P_b = P[j];
         p.vw_b = vw[j];
-        if constexpr (Mhd) p.B_b[0] = B0[j], p.B_b[1] = B1[j], p.B_b[2] = B2[j];
+        p.B_b[0] = Mhd ? B0[j] : 0.0;
+        p.B_b[1] = Mhd ? B1[j] : 0.0;
+        p.B_b[2] = Mhd ? B2[j] : 0.0;
         return p;
     }
 };

@@ -47,20 +47,20 @@ struct PairOrigin {
 // reads the neighbour values below from here, not from its own column: the
 // compiler cannot tell two terms' pointers to one column apart, and would
 // gather the same value twice.
-struct Pair {
-    std::size_t b = 0;        // a full word: padding in a per-pair value stops the loop vectorising
-    double dx[3] = {0, 0, 0}; // x_a - x_b, minimum image (zero past the dimension)
-    double dv[3] = {0, 0, 0}; // v_a - v_b at the force time (zero past the velocities)
-    double r = 0, rinv = 0;   // |dx| and 1/|dx| (0 for r = 0)
-    double Fa = 0, Fb = 0;    // dW/dr at h_a and at h_b (<= 0, zero outside each support)
-    double mb = 0;            // m_b; zero where neither support reaches b, so the pair adds nothing
-    double Fa_o = 0, Fb_o = 0; // Fa / (Omega_a rho_a^2), Fb / (Omega_b rho_b^2)
-    double vdotr = 0;          // v_ab . rhat
+struct Pair {          // no default initialisers: the geometry sets every member, one by one
+    std::size_t b;     // a full word: padding in a per-pair value stops the loop vectorising
+    double dx[3];      // x_a - x_b, minimum image (zero past the dimension)
+    double dv[3];      // v_a - v_b at the force time (zero past the velocity components)
+    double r, rinv;    // |dx| and 1/|dx| (0 for r = 0)
+    double Fa, Fb;     // dW/dr at h_a and at h_b (<= 0, zero outside each support)
+    double mb;         // m_b; zero where neither support reaches b, so the pair adds nothing
+    double Fa_o, Fb_o; // Fa / (Omega_a rho_a^2), Fb / (Omega_b rho_b^2)
+    double vdotr;      // v_ab . rhat
     // Neighbour values several terms read, gathered once: rho_b, P_b, the
     // signal speed v_w,b (the fast speed in MHD walks, c_s otherwise) and,
-    // in MHD walks, B_b.
-    double rho_b = 0, P_b = 0, vw_b = 0;
-    double B_b[3] = {0, 0, 0};
+    // in MHD walks, B_b (zero otherwise).
+    double rho_b, P_b, vw_b;
+    double B_b[3];
 };
 
 // What one pair adds to particle a. The shared sums are reduced by the walk
