@@ -1,6 +1,7 @@
 // Effects as declarations: checked field views, effects of the caller's own,
 // the body-force example of docs/adding-an-effect.md and a mid-step global
 // reduction (a graph node with a fixed reduction order).
+#include "physics/physical_dissipation.hpp"
 #include "support/lattice.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 namespace {
 
@@ -241,4 +243,59 @@ TEST(Effects, AMaximumDiagnosticOfNegativeValuesIsTheirMaximum) {
     for (std::size_t i = 0; i < p.size(); ++i)
         lowest_x = std::min(lowest_x, p.col(Field::position, 0)[i]);
     EXPECT_EQ(sim.diagnostics()["minus_ten_minus_x_max"], -(10.0 + lowest_x));
+}
+
+// A hook declared at a stage that runs none (the gradient and force walks
+// take terms) is refused when the scene is built, naming the effect.
+TEST(Effects, AHookAtAStageThatRunsNoHooksIsRefused) {
+    physics::Effect<3> e;
+    e.name = "misplaced hook";
+    e.hooks.push_back({physics::Stage::gradients, Access{{Field::position}, {}, {}},
+                       [](const physics::BlockContext<3>&, const FieldView&) {}});
+    try {
+        engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2), {e});
+        sim.initialise();
+        FAIL() << "a hook at the gradients stage was accepted";
+    } catch (const std::invalid_argument& err) {
+        EXPECT_NE(std::strstr(err.what(), "misplaced hook"), nullptr) << err.what();
+        EXPECT_NE(std::strstr(err.what(), "'gradients'"), nullptr) << err.what();
+    }
+}
+
+// A pair term binds through its own effect's view: reading a neighbour field
+// it did not declare names that effect, the term and the field.
+TEST(Effects, AnUndeclaredHaloReadInAPairTermNamesTheEffectAndField) {
+    physics::Effect<3> e;
+    e.name = "careless viscosity";
+    auto term = physics::declare_pair_term("shear and bulk viscosity",
+                                           physics::PhysicalViscosity::of_dimension(1e-3, 0, 3));
+    term.access.halo = {Field::density}; // omega is read at neighbours too
+    e.pair_terms.push_back(term);
+    try {
+        engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2), {e});
+        sim.initialise();
+        sim.step(1.0);
+        FAIL() << "the undeclared read of omega went unnoticed";
+    } catch (const std::logic_error& err) {
+        EXPECT_NE(std::strstr(err.what(), "careless viscosity (shear and bulk viscosity)"), nullptr)
+            << err.what();
+        EXPECT_NE(std::strstr(err.what(), "'omega'"), nullptr) << err.what();
+    }
+}
+
+// Pair terms no built walk combines are refused when the scene is built, with
+// the terms named (Ohmic resistivity in a hydrodynamic scene).
+TEST(Effects, AnUnbuiltCombinationOfPairTermsIsRefusedNamingTheTerms) {
+    physics::Effect<3> e;
+    e.name = "stray resistivity";
+    e.pair_terms.push_back(
+        physics::declare_pair_term("ohmic resistivity", physics::OhmicResistivity{1e-3}));
+    try {
+        engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2), {e});
+        sim.initialise();
+        FAIL() << "an unbuilt combination was accepted";
+    } catch (const std::invalid_argument& err) {
+        EXPECT_NE(std::strstr(err.what(), "ohmic resistivity"), nullptr) << err.what();
+        EXPECT_NE(std::strstr(err.what(), "pressure force"), nullptr) << err.what();
+    }
 }
