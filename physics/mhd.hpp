@@ -110,13 +110,7 @@ struct ArtificialResistivity {
             const double v_fast = 0.5 * (a.vw + p.vw_b) + std::fabs(p.vdotr);
             const double vsig = cross > 0.5 ? v_cross : v_fast;
             const double C = 0.25 * (a.alpha_B + alpha_B[b]) * vsig * p.mb * (p.Fa_o + p.Fb_o);
-            const double e0 = a.B[0] - p.B_b[0], e1 = a.B[1] - p.B_b[1], e2 = a.B[2] - p.B_b[2];
-            PairSum<0> s;
-            s.dBrho_dt[0] = C * e0;
-            s.dBrho_dt[1] = C * e1;
-            s.dBrho_dt[2] = C * e2;
-            s.dudt = -0.5 * C * (e0 * e0 + e1 * e1 + e2 * e2);
-            return s;
+            return field_diffusion(C, a.B, p);
         }
         template <int Dim>
         void finish(const A&, const PairOrigin&, const double*, HydroForce<Dim>&) const {}

@@ -91,13 +91,7 @@ struct OhmicResistivity {
         }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
             const double C = eta * p.mb * (p.Fa_o + p.Fb_o) * p.rinv;
-            const double e0 = a.B[0] - p.B_b[0], e1 = a.B[1] - p.B_b[1], e2 = a.B[2] - p.B_b[2];
-            PairSum<0> s;
-            s.dBrho_dt[0] = C * e0;
-            s.dBrho_dt[1] = C * e1;
-            s.dBrho_dt[2] = C * e2;
-            s.dudt = -0.5 * C * (e0 * e0 + e1 * e1 + e2 * e2);
-            return s;
+            return field_diffusion(C, a.B, p);
         }
         template <int Dim>
         void finish(const A&, const PairOrigin&, const double*, HydroForce<Dim>&) const {}

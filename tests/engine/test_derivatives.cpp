@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace {
@@ -86,9 +87,10 @@ TEST_F(LatticeDerivatives, DivergenceOfVelocity) {
 // The Cullen-Dehnen gradient stage's shear S:S, S the trace-free symmetric part
 // of grad v. Here grad v has only its x column, v0 k (cos, cos, -sin) kx, so
 // S:S = (7/6) (v0 k cos kx)^2 + (v0 k sin kx)^2 / 2. The corrected gradients are
-// exact for linear fields: the error is of order (k h)^2 = 3.5e-3.
+// exact for linear fields, so each component's error is of order (k h)^2 =
+// 3.5e-3 at n = 128 (h = 1.2/128); S:S is quadratic in them, about twice that.
 TEST(LatticeShear, CullenDehnenShearOfVelocity) {
-    constexpr int n = 64;
+    constexpr int n = 128;
     auto sim = lattice_run(n, engine::ViscosityCD10{{0.0, 0.0, 0.1}});
     const auto& p = sim->particles();
     const double* x = p.col(Field::position, 0);
@@ -99,6 +101,7 @@ TEST(LatticeShear, CullenDehnenShearOfVelocity) {
         const double c = v0 * k * std::cos(k * x[i]), s = v0 * k * std::sin(k * x[i]);
         e = std::max(e, std::fabs(shear2[i] - (7.0 / 6.0 * c * c + 0.5 * s * s)) / scale);
     }
+    std::printf("cd10 S:S on a %d lattice: largest error %.3e of (v0 k)^2\n", n, e);
     EXPECT_LT(e, 1e-2);
 }
 

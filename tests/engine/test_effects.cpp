@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 namespace {
 
@@ -245,6 +246,22 @@ TEST(Effects, AMaximumDiagnosticOfNegativeValuesIsTheirMaximum) {
     EXPECT_EQ(sim.diagnostics()["minus_ten_minus_x_max"], -(10.0 + lowest_x));
 }
 
+// The message of the E thrown while building the lattice scene with `extra`
+// and taking `steps` steps; empty if nothing was thrown.
+template <class E>
+std::string refusal(const physics::Effect<3>& extra, int steps) {
+    try {
+        engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2),
+                                  {extra});
+        sim.initialise();
+        for (int s = 0; s < steps; ++s)
+            sim.step(1.0);
+    } catch (const E& err) {
+        return err.what();
+    }
+    return {};
+}
+
 // A hook declared at a stage that runs none (the gradient and force walks
 // take terms) is refused when the scene is built, naming the effect.
 TEST(Effects, AHookAtAStageThatRunsNoHooksIsRefused) {
@@ -252,14 +269,9 @@ TEST(Effects, AHookAtAStageThatRunsNoHooksIsRefused) {
     e.name = "misplaced hook";
     e.hooks.push_back({physics::Stage::gradients, Access{{Field::position}, {}, {}},
                        [](const physics::BlockContext<3>&, const FieldView&) {}});
-    try {
-        engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2), {e});
-        sim.initialise();
-        FAIL() << "a hook at the gradients stage was accepted";
-    } catch (const std::invalid_argument& err) {
-        EXPECT_NE(std::strstr(err.what(), "misplaced hook"), nullptr) << err.what();
-        EXPECT_NE(std::strstr(err.what(), "'gradients'"), nullptr) << err.what();
-    }
+    const std::string what = refusal<std::invalid_argument>(e, 0);
+    EXPECT_NE(what.find("misplaced hook"), std::string::npos) << "refused with: '" << what << "'";
+    EXPECT_NE(what.find("'gradients'"), std::string::npos) << what;
 }
 
 // A pair term binds through its own effect's view: reading a neighbour field
@@ -271,16 +283,10 @@ TEST(Effects, AnUndeclaredHaloReadInAPairTermNamesTheEffectAndField) {
                                            physics::PhysicalViscosity::of_dimension(1e-3, 0, 3));
     term.access.halo = {Field::density}; // omega is read at neighbours too
     e.pair_terms.push_back(term);
-    try {
-        engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2), {e});
-        sim.initialise();
-        sim.step(1.0);
-        FAIL() << "the undeclared read of omega went unnoticed";
-    } catch (const std::logic_error& err) {
-        EXPECT_NE(std::strstr(err.what(), "careless viscosity (shear and bulk viscosity)"), nullptr)
-            << err.what();
-        EXPECT_NE(std::strstr(err.what(), "'omega'"), nullptr) << err.what();
-    }
+    const std::string what = refusal<std::logic_error>(e, 1);
+    EXPECT_NE(what.find("careless viscosity (shear and bulk viscosity)"), std::string::npos)
+        << "refused with: '" << what << "'";
+    EXPECT_NE(what.find("'omega'"), std::string::npos) << what;
 }
 
 // Pair terms no built walk combines are refused when the scene is built, with
@@ -290,12 +296,8 @@ TEST(Effects, AnUnbuiltCombinationOfPairTermsIsRefusedNamingTheTerms) {
     e.name = "stray resistivity";
     e.pair_terms.push_back(
         physics::declare_pair_term("ohmic resistivity", physics::OhmicResistivity{1e-3}));
-    try {
-        engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2), {e});
-        sim.initialise();
-        FAIL() << "an unbuilt combination was accepted";
-    } catch (const std::invalid_argument& err) {
-        EXPECT_NE(std::strstr(err.what(), "ohmic resistivity"), nullptr) << err.what();
-        EXPECT_NE(std::strstr(err.what(), "pressure force"), nullptr) << err.what();
-    }
+    const std::string what = refusal<std::invalid_argument>(e, 0);
+    EXPECT_NE(what.find("ohmic resistivity"), std::string::npos)
+        << "refused with: '" << what << "'";
+    EXPECT_NE(what.find("pressure force"), std::string::npos) << what;
 }
