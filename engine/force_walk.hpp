@@ -138,6 +138,7 @@ struct ForceWalk {
     static constexpr bool energy = (Terms::outputs.evolves_energy || ...);
     static constexpr bool induction = (Terms::outputs.induction || ...);
     static constexpr bool signal = (Terms::outputs.signal || ...);
+    static constexpr bool has_stress = (Terms::outputs.stress || ...);
     static constexpr int own_slots = 8; // the reduction file's private sums
     static constexpr std::array<int, sizeof...(Terms) + 1> own_offset = [] {
         constexpr int counts[] = {PairSumOf<Terms>::own_count...};
@@ -153,7 +154,8 @@ struct ForceWalk {
     // One pair's sums over every term, carried by value from term to term:
     // starting from -0.0, the sums no term fills fold away (x + -0.0 = x).
     struct Running {
-        double radial = -0.0, accel[3] = {-0.0, -0.0, -0.0}, dudt = -0.0;
+        double stress_a = -0.0, stress_b = -0.0, radial = -0.0, accel[3] = {-0.0, -0.0, -0.0},
+               dudt = -0.0;
         double dBrho_dt[3] = {-0.0, -0.0, -0.0}, vsig = 0;
         double own[own_slots] = {-0.0, -0.0, -0.0, -0.0, -0.0, -0.0, -0.0, -0.0};
     };
@@ -166,11 +168,12 @@ struct ForceWalk {
             using T = std::tuple_element_t<I, std::tuple<Terms...>>;
             constexpr physics::PairOutputs out = T::outputs;
             const auto s = std::get<I>(b).pair(std::get<I>(own), p);
+            if constexpr (out.stress) acc.stress_a += s.stress_a, acc.stress_b += s.stress_b;
             if constexpr (out.radial) acc.radial += s.radial;
             if constexpr (out.accel)
                 for (int c = 0; c < 3; ++c)
                     acc.accel[c] += s.accel[c];
-            if constexpr (out.dudt) acc.dudt += s.dudt;
+            if constexpr (out.dudt && energy) acc.dudt += s.dudt; // heating only where u evolves
             if constexpr (out.induction)
                 for (int c = 0; c < 3; ++c)
                     acc.dBrho_dt[c] += s.dBrho_dt[c];
@@ -209,7 +212,8 @@ struct ForceWalk {
         for (std::size_t k = 0; k < nn; ++k) {
             const physics::Pair p = g.template pair<K>(a, fnorm_a, nbr[k]);
             const Running s = add_terms<0>(b, own, p, Running{});
-            const double rr = s.radial * p.rinv;
+            const double stress = -p.mb * (s.stress_a * p.Fa_o + s.stress_b * p.Fb_o);
+            const double rr = (s.radial + (has_stress ? stress : -0.0)) * p.rinv;
             a0 += rr * p.dx[0] + s.accel[0];
             a1 += (Dim > 1 ? rr * p.dx[1] : -0.0) + s.accel[1];
             a2 += (Dim > 2 ? rr * p.dx[2] : -0.0) + s.accel[2];
@@ -229,9 +233,11 @@ struct ForceWalk {
         }
         physics::HydroForce<Dim> f;
         f.a[0] = a0, f.a[1] = a1, f.a[2] = a2;
-        f.dudt = du;
-        f.dBrho_dt[0] = dB0, f.dBrho_dt[1] = dB1, f.dBrho_dt[2] = dB2;
-        f.vsig_max = vs;
+        // Only the sums the walk keeps: a sum set here but never stored would
+        // still be computed, since the own-particle terms see the whole f.
+        if constexpr (energy) f.dudt = du;
+        if constexpr (induction) f.dBrho_dt[0] = dB0, f.dBrho_dt[1] = dB1, f.dBrho_dt[2] = dB2;
+        if constexpr (signal) f.vsig_max = vs;
         const double sums[own_slots] = {o0, o1, o2, o3, o4, o5, o6, o7};
         finish(b, own, a, sums, f, terms);
         return f;

@@ -18,17 +18,18 @@ namespace physics {
 // -sum_b m_b [P_a F_a/(Omega_a rho_a^2) + P_b F_b/(Omega_b rho_b^2)] rhat, and
 // div v as a by-product: -1/(Omega_a rho_a) sum_b m_b v_ab.rhat F_a.
 struct PressureForce {
-    static constexpr PairOutputs outputs{.radial = true};
+    static constexpr PairOutputs outputs{.stress = true};
     Access access() const { return {{Field::pressure}, {Field::pressure}, {Field::acceleration}}; }
     struct Bound {
         const double* P;
         struct A {
-            double P_o; // P_a / (Omega_a rho_a^2)
+            double P;
         };
-        A own(const PairOrigin& a) const { return {P[a.index] * a.inv_omega_rho2}; }
+        A own(const PairOrigin& a) const { return {P[a.index]}; }
         [[gnu::always_inline]] PairSum<1> pair(const A& a, const Pair& p) const {
             PairSum<1> s;
-            s.radial = -p.mb * (a.P_o * p.Fa + p.P_b * p.Fb_o);
+            s.stress_a = a.P;
+            s.stress_b = p.P_b;
             s.own[0] = p.mb * p.vdotr * p.Fa;
             return s;
         }
@@ -64,7 +65,7 @@ struct PdVWork {
 struct ArtificialViscosity {
     double beta = 2.0;
     bool mhd = false; // v_w is the fast speed, not c_s
-    static constexpr PairOutputs outputs{.radial = true, .dudt = true, .signal = true};
+    static constexpr PairOutputs outputs{.stress = true, .dudt = true, .signal = true};
     Field signal_field() const { return mhd ? Field::signal_speed : Field::sound_speed; }
     Access access() const {
         const FieldSet reads{Field::alpha_visc, Field::density, signal_field()};
@@ -88,7 +89,8 @@ struct ArtificialViscosity {
             const double q_a = -0.5 * a.rho * vsig_a * p.vdotr * approaching;
             const double q_b = -0.5 * p.rho_b * vsig_b * p.vdotr * approaching;
             PairSum<0> s;
-            s.radial = -p.mb * (q_a * p.Fa_o + q_b * p.Fb_o);
+            s.stress_a = q_a;
+            s.stress_b = q_b;
             s.dudt = p.mb * q_a * p.Fa_o * p.vdotr;
             // Ternaries, not std::fmax: GCC does not vectorise fmax here.
             s.vsig =
@@ -107,31 +109,32 @@ struct ArtificialViscosity {
 
 // Artificial conductivity (Price 2008) on all pairs:
 // du_a/dt += sum_b m_b alpha_u,ab v_sig^u (u_a - u_b) F_bar / rho_bar,
-// F_bar = (F_a/Omega_a + F_b/Omega_b)/2.
+// F_bar = (F_a/Omega_a + F_b/Omega_b)/2, formed as (rho_a^2 Fa_o + rho_b^2 Fb_o)/2 from
+// the pair's F/(Omega rho^2): no division and no Omega_b gather per pair.
 struct ArtificialConductivity {
     static constexpr PairOutputs outputs{.dudt = true};
     Access access() const {
         const FieldSet reads{Field::alpha_cond, Field::internal_energy_pred, Field::pressure,
-                             Field::density, Field::omega};
+                             Field::density};
         return {reads, reads, {Field::dudt}};
     }
     struct Bound {
-        const double *alpha_u, *u, *P, *rho, *omega;
+        const double *alpha_u, *u, *P;
         struct A {
-            double alpha_u, u, P, rho, omega;
+            double alpha_u, u, P, rho, rho2;
         };
         A own(const PairOrigin& a) const {
             const std::size_t i = a.index;
-            return {alpha_u[i], u[i], P[i], rho[i], omega[i]};
+            return {alpha_u[i], u[i], P[i], a.rho, a.rho * a.rho};
         }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
             const std::size_t b = p.b;
-            const double rho_bar = 0.5 * (a.rho + p.rho_b);
-            const double vsig_u = std::sqrt(std::fabs(a.P - p.P_b) / rho_bar);
+            const double inv_rho_bar = 2.0 / (a.rho + p.rho_b);
+            const double vsig_u = std::sqrt(std::fabs(a.P - p.P_b) * inv_rho_bar);
             const double alpha_ub = 0.5 * (a.alpha_u + alpha_u[b]);
-            const double F_bar = 0.5 * (p.Fa / a.omega + p.Fb / omega[b]);
+            const double F_bar = 0.5 * (a.rho2 * p.Fa_o + p.rho_b * p.rho_b * p.Fb_o);
             PairSum<0> s;
-            s.dudt = p.mb * alpha_ub * vsig_u * (a.u - u[b]) * F_bar / rho_bar;
+            s.dudt = p.mb * alpha_ub * vsig_u * (a.u - u[b]) * F_bar * inv_rho_bar;
             return s;
         }
         template <int Dim>
@@ -139,8 +142,7 @@ struct ArtificialConductivity {
     };
     Bound bind(const FieldView& v) const {
         using F = Field;
-        return {v.halo(F::alpha_cond), v.halo(F::internal_energy_pred), v.halo(F::pressure),
-                v.halo(F::density), v.halo(F::omega)};
+        return {v.halo(F::alpha_cond), v.halo(F::internal_energy_pred), v.halo(F::pressure)};
     }
 };
 

@@ -32,19 +32,19 @@ enum class ResistiveSignal {
 // and both forms of div B as by-products (the cleaning source, the Borve correction).
 struct MagneticForce {
     static constexpr PairOutputs outputs{
-        .radial = true, .accel = true, .induction = true, .magnetic = true};
+        .stress = true, .accel = true, .induction = true, .magnetic = true};
     Access access() const {
         return {{Field::B}, {Field::B}, {Field::acceleration, Field::dBrho_dt}};
     }
     struct Bound {
         const double *B0, *B1, *B2;
         struct A {
-            double B[3], pressure_o; // B_a and B_a^2/2 / (Omega_a rho_a^2)
+            double B[3], pressure; // B_a and the magnetic pressure B_a^2/2
         };
         A own(const PairOrigin& a) const {
             const std::size_t i = a.index;
             const double b0 = B0[i], b1 = B1[i], b2 = B2[i];
-            return {{b0, b1, b2}, 0.5 * (b0 * b0 + b1 * b1 + b2 * b2) * a.inv_omega_rho2};
+            return {{b0, b1, b2}, 0.5 * (b0 * b0 + b1 * b1 + b2 * b2)};
         }
         // own: [0] symmetric div B sum, [1] difference div B sum, [2..4] induction.
         [[gnu::always_inline]] PairSum<5> pair(const A& a, const Pair& p) const {
@@ -54,7 +54,8 @@ struct MagneticForce {
             const double Bb_r = (Bb0 * p.dx[0] + Bb1 * p.dx[1] + Bb2 * p.dx[2]) * p.rinv;
             const double sa = p.mb * Ba_r * p.Fa_o, sb = p.mb * Bb_r * p.Fb_o;
             PairSum<5> s;
-            s.radial = -p.mb * (a.pressure_o * p.Fa + 0.5 * B2b * p.Fb_o);
+            s.stress_a = a.pressure;
+            s.stress_b = 0.5 * B2b;
             s.accel[0] = sa * a.B[0] + sb * Bb0; // all three components, in any dimension
             s.accel[1] = sa * a.B[1] + sb * Bb1;
             s.accel[2] = sa * a.B[2] + sb * Bb2;

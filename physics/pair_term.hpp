@@ -69,6 +69,9 @@ struct Pair {          // no default initialisers: the geometry sets every membe
 template <int Own = 0>
 struct PairSum {
     static constexpr int own_count = Own;
+    // An isotropic pressure-like stress at a and at b (gas and magnetic pressure, the
+    // viscous q): the walk adds -m_b (X_a Fa_o + X_b Fb_o) rhat once for all such terms.
+    double stress_a = 0, stress_b = 0;
     double radial = 0;           // acceleration along rhat (the walk projects once for all terms)
     double accel[3] = {0, 0, 0}; // acceleration along other directions
     double dudt = 0;             // du/dt (kept only when the scene evolves u)
@@ -92,7 +95,8 @@ struct PairSum {
 
 // Which shared sums a term's PairSum fills (the others are not read).
 struct PairOutputs {
-    bool radial = false, accel = false, dudt = false, induction = false, signal = false;
+    bool stress = false, radial = false, accel = false, dudt = false, induction = false,
+         signal = false;
     bool magnetic = false; // an MHD term: three velocity components in any dimension, B gathered
     bool evolves_energy = false; // the energy equation's own term: the walk stores du/dt
 };
