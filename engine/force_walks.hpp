@@ -48,16 +48,22 @@ using BuiltForceWalks = std::tuple<
     PairTermList<built::P, built::V, built::M, built::R, built::Cl>,
     PairTermList<built::P, built::W, built::V, built::M, built::R, built::Cl>,
     PairTermList<built::P, built::W, built::V, built::C, built::M, built::R, built::Cl>,
-    // physical viscosity in hydrodynamics; physical viscosity and Ohmic
-    // resistivity, each or both, in MHD with cleaning
+    // physical viscosity in each hydrodynamic set; physical viscosity and Ohmic
+    // resistivity, each or both, in MHD with cleaning: isothermal (turbulence),
+    // adiabatic, adiabatic with conductivity (Orszag-Tang, Alfven waves)
     PairTermList<built::P, built::V, built::Nu>,
     PairTermList<built::P, built::W, built::V, built::Nu>,
+    PairTermList<built::P, built::W, built::V, built::C, built::Nu>,
     PairTermList<built::P, built::V, built::M, built::R, built::Cl, built::Nu>,
     PairTermList<built::P, built::V, built::M, built::R, built::Cl, built::Eta>,
     PairTermList<built::P, built::V, built::M, built::R, built::Cl, built::Nu, built::Eta>,
     PairTermList<built::P, built::W, built::V, built::M, built::R, built::Cl, built::Nu>,
     PairTermList<built::P, built::W, built::V, built::M, built::R, built::Cl, built::Eta>,
     PairTermList<built::P, built::W, built::V, built::M, built::R, built::Cl, built::Nu,
+                 built::Eta>,
+    PairTermList<built::P, built::W, built::V, built::C, built::M, built::R, built::Cl, built::Nu>,
+    PairTermList<built::P, built::W, built::V, built::C, built::M, built::R, built::Cl, built::Eta>,
+    PairTermList<built::P, built::W, built::V, built::C, built::M, built::R, built::Cl, built::Nu,
                  built::Eta>>;
 
 // A matched walk: what it stores and its per-block body. term_views are in

@@ -16,6 +16,7 @@
 #include "physics/effects/driving.hpp"
 #include "physics/effects/hydro.hpp"
 #include "physics/effects/mhd.hpp"
+#include "physics/effects/physical_dissipation.hpp"
 #include "physics/effects/viscosity.hpp"
 #include "physics/kernels.hpp"
 
@@ -46,6 +47,8 @@ using physics::ResistivitySwitch;
 using physics::ResistivityTP13;
 
 using physics::BodyForce;
+using physics::ExplicitResistivity;
+using physics::ExplicitViscosity;
 using physics::ForcingConfig;
 
 struct NumericsConfig {
@@ -54,9 +57,10 @@ struct NumericsConfig {
     double h_tolerance = 1e-4;
     double courant = 0.3;
     double force_factor = 0.25;
-    double beta = 2.0;          // quadratic viscosity term
-    double skin = 0.3;          // neighbour search radius = R h (1 + skin); see --skin
-    std::size_t block_size = 0; // 0: chosen from N, never from the thread count
+    double beta = 2.0;             // quadratic viscosity term
+    double diffusion_factor = 0.1; // dt < C h^2 / D for physical viscosity and resistivity
+    double skin = 0.3;             // neighbour search radius = R h (1 + skin); see --skin
+    std::size_t block_size = 0;    // 0: chosen from N, never from the thread count
 
     // hfact, or the kernel's default when it is 0: the one place the fallback lives.
     double resolved_hfact() const {
@@ -69,10 +73,13 @@ struct Scene {
     Box<Dim> box;
     Eos eos = Adiabatic{};
     std::optional<ViscositySwitch> viscosity = ViscosityConst{};
-    std::optional<ConductivitySwitch> conductivity; // off unless asked for
-    std::optional<MhdConfig> mhd;                   // hydro unless asked for
-    std::optional<BodyForce> body_force;            // none unless asked for
-    std::optional<ForcingConfig> driving;           // turbulence driving (3D periodic cube)
+    std::optional<ConductivitySwitch> conductivity;      // off unless asked for
+    std::optional<MhdConfig> mhd;                        // hydro unless asked for
+    std::optional<BodyForce> body_force;                 // none unless asked for
+    std::optional<ForcingConfig> driving;                // turbulence driving (3D periodic cube)
+    std::optional<ExplicitViscosity> physical_viscosity; // constant nu, zeta; none unless asked for
+    std::optional<ExplicitResistivity>
+        ohmic_resistivity; // constant eta (MHD); none unless asked for
     NumericsConfig numerics;
 
     bool adiabatic() const { return std::holds_alternative<Adiabatic>(eos); }

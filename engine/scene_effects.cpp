@@ -36,6 +36,21 @@ std::vector<physics::Effect<Dim>> effects_of(const Scene<Dim>& scene) {
                                                              num.courant, num.kernel));
         }
     }
+    if (const auto& visc = scene.physical_viscosity) {
+        if (!(visc->nu >= 0) || !(visc->zeta >= 0))
+            throw std::invalid_argument("physical viscosity: nu (" + std::to_string(visc->nu) +
+                                        ") and zeta (" + std::to_string(visc->zeta) +
+                                        ") must be >= 0");
+        e.push_back(physics::physical_viscosity<Dim>(*visc, num.diffusion_factor));
+    }
+    if (const auto& ohm = scene.ohmic_resistivity) {
+        if (!scene.mhd)
+            throw std::invalid_argument("Ohmic resistivity needs a magnetic field (MHD)");
+        if (!(ohm->eta >= 0))
+            throw std::invalid_argument("Ohmic resistivity: eta (" + std::to_string(ohm->eta) +
+                                        ") must be >= 0");
+        e.push_back(physics::ohmic_resistivity<Dim>(*ohm, num.diffusion_factor));
+    }
     if (const auto& g = scene.body_force) {
         const int components = scene.mhd ? 3 : Dim;
         for (int d = components; d < 3; ++d)

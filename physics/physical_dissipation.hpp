@@ -42,20 +42,19 @@ struct PhysicalViscosity {
     }
     static constexpr PairOutputs outputs{.radial = true, .accel = true, .dudt = true};
     Access access() const {
-        const FieldSet reads{Field::density, Field::omega};
+        const FieldSet reads{Field::density};
         return {reads, reads, {Field::acceleration}};
     }
     struct Bound {
-        const double* omega;
         double c_v, c_r;
         struct A {
-            double inv_rho, inv_omega;
+            double inv_rho, rho2;
         };
-        A own(const PairOrigin& a) const { return {1.0 / a.rho, 1.0 / a.omega}; }
+        A own(const PairOrigin& a) const { return {1.0 / a.rho, a.rho * a.rho}; }
         [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
-            const std::size_t b = p.b;
             const double K = 0.5 * (a.inv_rho + 1.0 / p.rho_b);
-            const double F_bar = 0.5 * (p.Fa * a.inv_omega + p.Fb / omega[b]);
+            // F/Omega from the pair's F/(Omega rho^2): no Omega_b gather, no division.
+            const double F_bar = 0.5 * (a.rho2 * p.Fa_o + p.rho_b * p.rho_b * p.Fb_o);
             const double w = p.mb * K * F_bar * p.rinv;
             PairSum<0> s;
             for (int c = 0; c < 3; ++c)
@@ -68,7 +67,7 @@ struct PhysicalViscosity {
         template <int Dim>
         void finish(const A&, const PairOrigin&, const double*, HydroForce<Dim>&) const {}
     };
-    Bound bind(const FieldView& v) const { return {v.halo(Field::omega), c_v, c_r}; }
+    Bound bind(const FieldView&) const { return {c_v, c_r}; }
 };
 
 // Ohmic resistivity, constant eta: d(B/rho)/dt = (eta/rho) lap B in the form

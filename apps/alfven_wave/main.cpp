@@ -5,6 +5,7 @@
 #include "apps/alfven_wave/alfven_wave.hpp"
 #include "apps/common/app_main.hpp"
 #include "apps/common/checks.hpp"
+#include "apps/common/dissipation_options.hpp"
 #include "apps/common/mhd_options.hpp"
 
 #include <cmath>
@@ -16,9 +17,10 @@ namespace {
 
 template <int Dim>
 int run(const apps::CommonOptions& opt, const apps::MhdOptions& mopt,
-        const apps::Parameters& params) {
+        const apps::DissipationOptions& dopt, const apps::Parameters& params) {
     auto scene = apps::adiabatic_scene<Dim>(opt, apps::alfven::box<Dim>(), apps::alfven::gamma);
     scene.mhd = apps::mhd_config_from(mopt);
+    apps::apply_dissipation(scene, dopt);
     const double hfact = apps::hfact_from(opt);
     engine::Simulation<Dim> sim(scene, apps::alfven::make_wave<Dim>(opt.n, hfact));
     apps::Run<Dim> driver(opt, "sph-alfven-wave", params);
@@ -49,6 +51,8 @@ int main(int argc, char** argv) {
                              "Phantom's [-1.5,1.5] x [-0.75,0.75]^2)");
     apps::MhdOptions mopt;
     apps::add_mhd_options(app, mopt);
+    apps::DissipationOptions dopt;
+    apps::add_dissipation_options(app, dopt);
     int dim = 2;
     double periods = 1.0;
     app.add_option("--dim", dim, "dimension: 2 or 3")
@@ -84,6 +88,6 @@ int main(int argc, char** argv) {
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         apps::CommonOptions o = opt;
         o.dt_out = std::min(o.dt_out, o.t_end);
-        return dim == 2 ? run<2>(o, mopt, params) : run<3>(o, mopt, params);
+        return dim == 2 ? run<2>(o, mopt, dopt, params) : run<3>(o, mopt, dopt, params);
     });
 }

@@ -5,6 +5,7 @@
 //   sph-kelvin-helmholtz --n 128 --mhd --bx 0.1        # magnetised, uniform B_x
 #include "apps/common/app_main.hpp"
 #include "apps/common/checks.hpp"
+#include "apps/common/dissipation_options.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "apps/kelvin_helmholtz/kelvin_helmholtz.hpp"
 
@@ -69,13 +70,17 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     apps::MhdOptions mopt;
     apps::add_mhd_options(app, mopt);
+    apps::DissipationOptions dopt;
+    apps::add_dissipation_options(app, dopt);
     app.callback([&] {
         apps::check_mhd_variant(app, mopt, mhd, "--bx");
+        apps::check_dissipation(app, mhd);
         apps::check_memory(1.5 * opt.n * opt.n, 2, opt);
     });
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
         auto scene = apps::adiabatic_scene<2>(opt, kh::box(), kh::gamma);
         if (mhd) scene.mhd = apps::mhd_config_from(mopt);
+        apps::apply_dissipation(scene, dopt);
         const double hfact = apps::hfact_from(opt);
         auto layers = kh::make_layers(opt.n, hfact, mhd ? std::optional<double>(bx) : std::nullopt);
         kh::equalise_pressure(layers, scene);

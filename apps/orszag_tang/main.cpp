@@ -3,6 +3,7 @@
 //   sph-orszag-tang --n 128 --resistivity-switch tp13 --out out/orszag-tang
 #include "apps/common/app_main.hpp"
 #include "apps/common/checks.hpp"
+#include "apps/common/dissipation_options.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "apps/orszag_tang/orszag_tang.hpp"
 
@@ -22,6 +23,8 @@ int main(int argc, char** argv) {
     // E_mag(0.5) within 0.2 % (docs/results/orszag_tang.md).
     mopt.clean_factor = 3.0;
     apps::add_mhd_options(app, mopt);
+    apps::DissipationOptions dopt;
+    apps::add_dissipation_options(app, dopt);
     app.callback([&] {
         apps::check_mhd(app, mopt);
         apps::check_memory(static_cast<double>(opt.n) * opt.n, 2, opt);
@@ -30,6 +33,7 @@ int main(int argc, char** argv) {
         auto scene =
             apps::adiabatic_scene<2>(opt, apps::orszag_tang::box(), apps::orszag_tang::gamma);
         scene.mhd = apps::mhd_config_from(mopt);
+        apps::apply_dissipation(scene, dopt);
         const double hfact = apps::hfact_from(opt);
         engine::Simulation<2> sim(scene, apps::orszag_tang::make_vortex(opt.n, hfact));
         apps::Run<2> driver(opt, "sph-orszag-tang", params);

@@ -12,6 +12,7 @@
 // file's Header/Time: it is a new run, not a restart (switch values, psi and
 // the like start afresh).
 #include "apps/common/app_main.hpp"
+#include "apps/common/dissipation_options.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "apps/run/initial_conditions.hpp"
 
@@ -65,7 +66,8 @@ void check_flags(const RunSettings& s, const apps::CommonOptions& opt,
 }
 
 template <int Dim>
-int run(const apps::CommonOptions& opt, const apps::MhdOptions& mopt, const RunSettings& s,
+int run(const apps::CommonOptions& opt, const apps::MhdOptions& mopt,
+        const apps::DissipationOptions& dopt, const RunSettings& s,
         const apps::run::IcsHeader& header, const apps::run::IcsRequest& request,
         const apps::Parameters& params) {
     const double hfact = apps::hfact_from(opt);
@@ -76,6 +78,7 @@ int run(const apps::CommonOptions& opt, const apps::MhdOptions& mopt, const RunS
         scene.conductivity.reset(); // no u to conduct
     }
     if (s.mhd) scene.mhd = apps::mhd_config_from(mopt);
+    apps::apply_dissipation(scene, dopt);
     const bool guessed = !ics.smoothing_lengths_from_file;
     engine::Simulation<Dim> sim(scene, std::move(ics.particles));
 
@@ -126,10 +129,13 @@ int main(int argc, char** argv) {
                  "magnetised run: reads PartType0/MagneticFluxDensities; the MHD flags apply");
     apps::MhdOptions mopt;
     apps::add_mhd_options(app, mopt);
+    apps::DissipationOptions dopt;
+    apps::add_dissipation_options(app, dopt);
     // With the parse: the flags are checked before the output folder is, and
     // the --ics file is never removed or replaced by this run.
     app.callback([&] {
         check_flags(s, opt, mopt);
+        apps::check_dissipation(app, s.mhd);
         opt.inputs.push_back(s.ics);
     });
     return apps::app_main(app, argc, argv, opt, [&](const apps::Parameters& params) {
@@ -145,11 +151,11 @@ int main(int argc, char** argv) {
                          "the run is hydrodynamic\n";
         switch (header.dimension) {
         case 1:
-            return run<1>(opt, mopt, s, header, request, params);
+            return run<1>(opt, mopt, dopt, s, header, request, params);
         case 2:
-            return run<2>(opt, mopt, s, header, request, params);
+            return run<2>(opt, mopt, dopt, s, header, request, params);
         default:
-            return run<3>(opt, mopt, s, header, request, params);
+            return run<3>(opt, mopt, dopt, s, header, request, params);
         }
     });
 }

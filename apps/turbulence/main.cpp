@@ -6,6 +6,7 @@
 //   sph-turbulence --n 32 --mhd off                                # hydro: no magnetic arrays
 #include "apps/common/app_main.hpp"
 #include "apps/common/checks.hpp"
+#include "apps/common/dissipation_options.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "apps/turbulence/turbulence.hpp"
 
@@ -61,6 +62,8 @@ int main(int argc, char** argv) {
     apps::MhdOptions mopt;
     mopt.clean_factor = turb::default_clean_factor;
     apps::add_mhd_options(app, mopt);
+    apps::DissipationOptions dopt;
+    apps::add_dissipation_options(app, dopt);
     TurbulenceOptions topt;
     apps::add_bounded(app, "--mach", topt.mach,
                       "target rms Mach number: sets T = L / (2 M c_s) and the default driving", 0.1,
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
             for (const auto& f : apps::mhd_flags())
                 apps::refuse_if_set(app, f, "with --mhd off (the run is not magnetised)");
         }
+        apps::check_dissipation(app, topt.mhd == "on");
         const double n = opt.n;
         apps::check_memory(n * n * n, 3, opt);
     });
@@ -112,6 +116,7 @@ int main(int argc, char** argv) {
         scene.numerics = apps::numerics_from(opt);
         scene.viscosity = apps::viscosity_from(opt);
         if (mhd) scene.mhd = apps::mhd_config_from(mopt);
+        apps::apply_dissipation(scene, dopt);
         auto forcing = turb::forcing_for(topt.mach, topt.sound_speed);
         if (topt.drive_rms > 0) forcing.rms_acceleration = topt.drive_rms;
         forcing.solenoidal_weight = topt.solenoidal_weight;

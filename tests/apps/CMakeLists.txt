@@ -19,6 +19,12 @@ add_test(NAME sph_brio_wu_cli
                  ${CMAKE_CURRENT_BINARY_DIR}/mhd-cli)
 set_tests_properties(sph_brio_wu_cli PROPERTIES TIMEOUT 300)
 
+# --nu, --zeta, --eta reach the scene where they make sense and are refused elsewhere.
+add_test(NAME dissipation_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_dissipation_cli.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 ${CMAKE_CURRENT_BINARY_DIR}/dissipation-cli)
+set_tests_properties(dissipation_cli PROPERTIES TIMEOUT 300)
+
 # Bad input in every app exits 2 with a message naming the flag, key or file
 # (tests/apps/test_bad_input.sh); one test per app so that ctest -j runs them together.
 foreach(app sph-sod sph-brio-wu sph-ryu-jones sph-alfven-wave sph-orszag-tang sph-kelvin-helmholtz

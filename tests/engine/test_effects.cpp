@@ -278,15 +278,18 @@ TEST(Effects, AHookAtAStageThatRunsNoHooksIsRefused) {
 // it did not declare names that effect, the term and the field.
 TEST(Effects, AnUndeclaredHaloReadInAPairTermNamesTheEffectAndField) {
     physics::Effect<3> e;
-    e.name = "careless viscosity";
-    auto term = physics::declare_pair_term("shear and bulk viscosity",
-                                           physics::PhysicalViscosity::of_dimension(1e-3, 0, 3));
-    term.access.halo = {Field::density}; // omega is read at neighbours too
+    e.name = "careless conduction";
+    e.owns = {Field::alpha_cond};
+    e.initial_values = {{Field::alpha_cond, 1.0}};
+    auto term =
+        physics::declare_pair_term("artificial conductivity", physics::ArtificialConductivity{});
+    // u is read at neighbours too
+    term.access.halo = {Field::alpha_cond, Field::pressure, Field::density};
     e.pair_terms.push_back(term);
     const std::string what = refusal<std::logic_error>(e, 1);
-    EXPECT_NE(what.find("careless viscosity (shear and bulk viscosity)"), std::string::npos)
+    EXPECT_NE(what.find("careless conduction (artificial conductivity)"), std::string::npos)
         << "refused with: '" << what << "'";
-    EXPECT_NE(what.find("'omega'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'internal_energy_pred'"), std::string::npos) << what;
 }
 
 // Pair terms no built walk combines are refused when the scene is built, with

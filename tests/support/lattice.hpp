@@ -35,6 +35,27 @@ inline engine::Particles<3> cubic_lattice(int n, double rho0, double hfact,
     return p;
 }
 
+// n * n particles on a square lattice of spacing 1/n in the periodic unit square.
+inline engine::Particles<2> square_lattice(int n, double rho0, double hfact,
+                                           engine::FieldSet extra = {}) {
+    using engine::Field;
+    const std::size_t N = static_cast<std::size_t>(n) * n;
+    engine::Particles<2> p(N, engine::FieldSet{Field::position, Field::velocity, Field::mass,
+                                               Field::smoothing_length, Field::internal_energy} |
+                                  extra);
+    const double dx = 1.0 / n, m = rho0 * dx * dx;
+    std::size_t i = 0;
+    for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b, ++i) {
+            p.col(Field::position, 0)[i] = (a + 0.5) * dx;
+            p.col(Field::position, 1)[i] = (b + 0.5) * dx;
+            p.col(Field::mass)[i] = m;
+            p.col(Field::smoothing_length)[i] = hfact * dx;
+            p.col(Field::internal_energy)[i] = 1.0;
+        }
+    return p;
+}
+
 inline engine::Box<3> unit_box() {
     return {{0, 0, 0}, {1, 1, 1}, {true, true, true}};
 }

@@ -1,0 +1,76 @@
+// Explicit physical dissipation as effects: shear and bulk viscosity with
+// constant kinematic nu and zeta, and Ohmic resistivity with constant eta
+// (the pair terms are in physics/physical_dissipation.hpp). Each brings its
+// pair term and the diffusion timestep limit dt < C h^2 / D; the heating is
+// part of the pair term and is kept wherever the scene evolves u.
+//
+//   scene.physical_viscosity = physics::ExplicitViscosity{1e-3, 0.0};
+//   scene.ohmic_resistivity = physics::ExplicitResistivity{1e-3};
+#pragma once
+
+#include "physics/effect.hpp"
+#include "physics/physical_dissipation.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+namespace physics {
+
+struct ExplicitViscosity {
+    double nu = 0, zeta = 0; // kinematic shear and bulk viscosity
+};
+struct ExplicitResistivity {
+    double eta = 0; // magnetic diffusivity
+};
+
+namespace detail {
+// dt < factor h^2 / D over the block's active particles.
+template <int Dim>
+TimestepLimit<Dim> diffusion_limit(std::string name, double diffusivity, double factor) {
+    return {std::move(name),
+            {{Field::smoothing_length}, {}, {}},
+            [diffusivity, factor](const BlockContext<Dim>& ctx, const FieldView& v) {
+                const double* h = v.own(Field::smoothing_length);
+                double h_min = std::numeric_limits<double>::infinity();
+                for (const std::uint32_t i : ctx.active)
+                    h_min = std::fmin(h_min, h[i]);
+                return diffusivity > 0 ? factor * h_min * h_min / diffusivity
+                                       : std::numeric_limits<double>::infinity();
+            }};
+}
+
+inline std::string number(double x) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.6g", x);
+    return s;
+}
+} // namespace detail
+
+// diffusion_factor: C of dt < C h^2 / D, D the fastest mode's diffusivity.
+template <int Dim>
+Effect<Dim> physical_viscosity(ExplicitViscosity visc, double diffusion_factor) {
+    Effect<Dim> e;
+    e.name = "physical viscosity";
+    const auto term = PhysicalViscosity::of_dimension(visc.nu, visc.zeta, Dim);
+    e.pair_terms.push_back(declare_pair_term("physical viscosity", term));
+    e.timestep_limits.push_back(
+        detail::diffusion_limit<Dim>("viscous diffusion", term.diffusivity(Dim), diffusion_factor));
+    e.scheme = {{"Physical viscosity nu", detail::number(visc.nu)},
+                {"Physical viscosity zeta", detail::number(visc.zeta)}};
+    return e;
+}
+
+template <int Dim>
+Effect<Dim> ohmic_resistivity(ExplicitResistivity res, double diffusion_factor) {
+    Effect<Dim> e;
+    e.name = "Ohmic resistivity";
+    e.pair_terms.push_back(declare_pair_term("Ohmic resistivity", OhmicResistivity{res.eta}));
+    e.timestep_limits.push_back(
+        detail::diffusion_limit<Dim>("Ohmic diffusion", res.eta, diffusion_factor));
+    e.scheme = {{"Ohmic resistivity eta", detail::number(res.eta)}};
+    return e;
+}
+
+} // namespace physics

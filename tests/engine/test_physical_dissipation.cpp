@@ -1,0 +1,238 @@
+// Explicit physical viscosity and Ohmic resistivity (physics/physical_dissipation.hpp,
+// physics/effects/physical_dissipation.hpp) against linear theory, with every
+// numerical dissipation off (alpha = beta = 0, alpha_B = 0, no conductivity):
+//   - a shear wave v_y = A sin(kx) obeys dv_y/dt = nu d2v_y/dx2 and decays as
+//     exp(-nu k^2 t) (no pressure: it does not compress);
+//   - a field mode B_y = A sin(kx) with v = 0 obeys dB_y/dt = eta d2B_y/dx2 and
+//     decays as exp(-eta k^2 t) (its magnetic pressure is O(A^2)).
+// Each decay rate is fitted to the amplitude of every step and must be within
+// 2 % at two resolutions. A sheared lattice is not free to slide: its
+// pressure pushes it back, and without viscosity the shear mode oscillates
+// (at c_s = 0.3 with omega = 0.36, measured: period 17, not a decay). With
+// viscosity the velocity then decays at about nu k^2 - omega^2 / (nu k^2), so
+// the shear wave is run at c_s = 0.01 with nu = 0.01, where omega^2 / (nu k^2)^2
+// is 1e-3 (omega scales with c_s). The dissipated energy reappears as heat, the
+// diffusion timestep limits bind when nu or eta is large, and the runs stay
+// stable there.
+#include "support/lattice.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+namespace {
+
+using engine::Field;
+constexpr double k = 2.0 * std::numbers::pi; // one wavelength across the unit square
+constexpr double amplitude = 1e-3;           // linear: the O(A^2) terms are 1e-6 of the rest
+constexpr double cs = 0.3;                   // isothermal; the Courant and diffusion steps match
+constexpr double shear_cs = 0.01;            // the lattice's restoring force 1e-3 of the viscous
+
+engine::Scene<2> inviscid_scene(bool mhd, double sound_speed = cs) {
+    engine::Scene<2> scene;
+    scene.box = {{0, 0}, {1, 1}, {true, true}};
+    scene.eos = engine::Isothermal{sound_speed};
+    scene.viscosity = engine::ViscosityConst{0.0};
+    scene.numerics.beta = 0.0;
+    if (mhd) {
+        engine::MhdConfig m;
+        m.resistivity = engine::ResistivityConst{0.0};
+        m.tensile_correction = false;
+        scene.mhd = m; // cleaning on: the physical-dissipation walks are built with it
+    }
+    return scene;
+}
+
+// sum f sin(kx) / sum sin^2(kx): equal masses on a lattice that hardly moves.
+double sine_amplitude(const engine::Particles<2>& p, const double* f) {
+    const double* x = p.col(Field::position, 0);
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double w = std::sin(k * x[i]);
+        num += f[i] * w;
+        den += w * w;
+    }
+    return num / den;
+}
+
+// The least-squares slope of ln(amplitude) against t: the decay rate.
+double fitted_rate(const std::vector<double>& t, const std::vector<double>& a) {
+    double st = 0, sy = 0, stt = 0, sty = 0;
+    const double n = static_cast<double>(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        const double y = std::log(a[i]);
+        st += t[i], sy += y, stt += t[i] * t[i], sty += t[i] * y;
+    }
+    return -(n * sty - st * sy) / (n * stt - st * st);
+}
+
+struct Decay {
+    double rate = 0; // fitted
+    std::size_t steps = 0;
+    bool monotonic = true; // the amplitude fell at every step
+};
+
+// Runs the lattice with field `f` (velocity_y or B_y) = A sin(kx) to t_end.
+Decay decay_of(engine::Scene<2> scene, int n, Field f, double t_end) {
+    const bool mhd = scene.mhd.has_value();
+    auto p = testing_support::square_lattice(n, 1.0, 1.2,
+                                             mhd ? engine::FieldSet{Field::B} : engine::FieldSet{});
+    if (mhd) p.set_velocity_components(3);
+    double* column = p.col(f, 1);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        column[i] = amplitude * std::sin(k * p.col(Field::position, 0)[i]);
+    engine::Simulation<2> sim(scene, std::move(p));
+    sim.initialise();
+    std::vector<double> t, a;
+    Decay d;
+    const auto record = [&] {
+        const auto& q = sim.particles();
+        const double amp = sine_amplitude(q, q.col(f, 1));
+        if (!a.empty() && !(amp < a.back())) d.monotonic = false;
+        t.push_back(sim.time());
+        a.push_back(amp);
+    };
+    record();
+    while (sim.time() < t_end - 1e-12) {
+        sim.step(t_end - sim.time());
+        record();
+    }
+    d.rate = fitted_rate(t, a);
+    d.steps = sim.steps();
+    return d;
+}
+
+// Each rate is fitted over 0.4 e-foldings, about 140 (n = 32) and 290 (n = 64) steps.
+TEST(PhysicalDissipation, ShearWaveDecaysAtNuK2AtTwoResolutions) {
+    const double nu = 1e-2, expected = nu * k * k;
+    for (const int n : {32, 64}) {
+        auto scene = inviscid_scene(false, shear_cs);
+        scene.physical_viscosity = engine::ExplicitViscosity{nu, 0.0};
+        const Decay d = decay_of(scene, n, Field::velocity, 0.4 / expected);
+        std::printf("shear wave n = %d: rate %.6f, nu k^2 %.6f, ratio %.5f, %zu steps\n", n, d.rate,
+                    expected, d.rate / expected, d.steps);
+        EXPECT_NEAR(d.rate / expected, 1.0, 0.02) << "n = " << n;
+        EXPECT_TRUE(d.monotonic) << "n = " << n;
+    }
+}
+
+TEST(PhysicalDissipation, FieldModeDecaysAtEtaK2AtTwoResolutions) {
+    const double eta = 2e-3, expected = eta * k * k;
+    for (const int n : {32, 64}) {
+        auto scene = inviscid_scene(true);
+        scene.ohmic_resistivity = engine::ExplicitResistivity{eta};
+        const Decay d = decay_of(scene, n, Field::B, 0.4 / expected);
+        std::printf("field mode n = %d: rate %.6f, eta k^2 %.6f, ratio %.5f, %zu steps\n", n,
+                    d.rate, expected, d.rate / expected, d.steps);
+        EXPECT_NEAR(d.rate / expected, 1.0, 0.02) << "n = " << n;
+        EXPECT_TRUE(d.monotonic) << "n = " << n;
+    }
+}
+
+// Without the terms, the same modes keep their amplitude: what decays above
+// is the physical dissipation, not the scheme.
+TEST(PhysicalDissipation, WithoutTheTermsTheModesDoNotDecay) {
+    const double shear_rate = 1e-2 * k * k, field_rate = 2e-3 * k * k; // the tests above
+    const Decay shear =
+        decay_of(inviscid_scene(false, shear_cs), 32, Field::velocity, 0.4 / shear_rate);
+    const Decay field = decay_of(inviscid_scene(true), 32, Field::B, 0.4 / field_rate);
+    std::printf("no terms: shear rate %.3g (nu k^2 %.3g), field rate %.3g (eta k^2 %.3g)\n",
+                shear.rate, shear_rate, field.rate, field_rate);
+    EXPECT_LT(std::abs(shear.rate), 0.01 * shear_rate);
+    EXPECT_LT(std::abs(field.rate), 0.01 * field_rate);
+}
+
+// The smallest h over the particles.
+double h_min(const engine::Particles<2>& p) {
+    const double* h = p.col(Field::smoothing_length);
+    double m = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        m = std::min(m, h[i]);
+    return m;
+}
+
+// With a large nu, zeta or eta the step is C h_min^2 / D (D = nu + zeta for the
+// longitudinal mode in 2D, the fastest), far below the Courant step, and the
+// mode still decays at every step: the limit keeps the explicit diffusion stable.
+TEST(PhysicalDissipation, DiffusionTimestepLimitsBindWhenNuOrEtaIsLarge) {
+    struct Case {
+        const char* name;
+        double nu, zeta, eta, diffusivity;
+    };
+    for (const Case c : {Case{"nu", 0.5, 0.0, 0.0, 0.5}, Case{"nu + zeta", 0.2, 0.3, 0.0, 0.5},
+                         Case{"eta", 0.0, 0.0, 0.5, 0.5}}) {
+        const bool mhd = c.eta > 0;
+        auto scene = inviscid_scene(mhd);
+        if (c.nu > 0 || c.zeta > 0)
+            scene.physical_viscosity = engine::ExplicitViscosity{c.nu, c.zeta};
+        if (mhd) scene.ohmic_resistivity = engine::ExplicitResistivity{c.eta};
+        auto p = testing_support::square_lattice(
+            32, 1.0, 1.2, mhd ? engine::FieldSet{Field::B} : engine::FieldSet{});
+        if (mhd) p.set_velocity_components(3);
+        const Field f = mhd ? Field::B : Field::velocity;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            p.col(f, 1)[i] = amplitude * std::sin(k * p.col(Field::position, 0)[i]);
+        engine::Simulation<2> sim(scene, std::move(p));
+        sim.initialise();
+        const double courant = 0.3 * h_min(sim.particles()) / cs;
+        double previous = amplitude;
+        for (int s = 0; s < 40; ++s) {
+            const double limit = 0.1 * std::pow(h_min(sim.particles()), 2) / c.diffusivity;
+            ASSERT_NEAR(sim.next_dt() / limit, 1.0, 1e-12) << c.name << ", step " << s;
+            ASSERT_LT(sim.next_dt(), 0.02 * courant) << c.name;
+            sim.step(1.0);
+            const auto& q = sim.particles();
+            const double a = sine_amplitude(q, q.col(f, 1));
+            ASSERT_LT(a, previous) << c.name << ", step " << s;
+            ASSERT_GT(a, 0.0) << c.name << ", step " << s;
+            previous = a;
+        }
+    }
+}
+
+// An adiabatic box where both terms work at once on a larger mode: the
+// kinetic and magnetic energy they remove reappears as heat, to the
+// integrator's second order (halving every timestep factor cuts the energy
+// error about fourfold).
+TEST(PhysicalDissipation, DissipatedEnergyReappearsAsHeat) {
+    struct Result {
+        double lost, error;
+    };
+    const auto run = [](double factor) {
+        auto scene = inviscid_scene(true);
+        scene.eos = engine::Adiabatic{5.0 / 3.0};
+        scene.physical_viscosity = engine::ExplicitViscosity{5e-3, 2e-3};
+        scene.ohmic_resistivity = engine::ExplicitResistivity{5e-3};
+        scene.numerics.courant *= factor;
+        scene.numerics.diffusion_factor *= factor;
+        scene.numerics.force_factor *= factor;
+        auto p = testing_support::square_lattice(32, 1.0, 1.2, {Field::B});
+        p.set_velocity_components(3);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double s = std::sin(k * p.col(Field::position, 0)[i]);
+            p.col(Field::velocity, 1)[i] = 0.3 * s;
+            p.col(Field::B, 1)[i] = 0.3 * s;
+            p.col(Field::internal_energy)[i] = 0.3;
+        }
+        engine::Simulation<2> sim(scene, std::move(p));
+        sim.initialise();
+        const auto& d0 = sim.diagnostics();
+        const double e0 = d0["total"], mech0 = d0["kinetic"] + d0["magnetic"];
+        while (sim.time() < 2.0 - 1e-12)
+            sim.step(2.0 - sim.time());
+        const auto& d = sim.diagnostics();
+        return Result{mech0 - (d["kinetic"] + d["magnetic"]), d["total"] - e0};
+    };
+    const Result coarse = run(1.0), fine = run(0.5);
+    std::printf("energy: lost %.5g (coarse) %.5g (fine); total error %.3g, %.3g (ratio %.2f)\n",
+                coarse.lost, fine.lost, coarse.error, fine.error, coarse.error / fine.error);
+    EXPECT_GT(coarse.lost, 0.0);
+    EXPECT_LT(std::abs(coarse.error), 1e-2 * coarse.lost);
+    EXPECT_GT(std::abs(coarse.error / fine.error), 3.0);
+}
+
+} // namespace
