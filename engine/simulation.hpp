@@ -100,7 +100,6 @@ private:
     void rebuild_neighbours();
     void run_graph();
     std::string outgrowing() const; // names the particle whose h outgrew its list
-    void record_timings();
 
     Scene<Dim> scene_;
     Particles<Dim> p_;

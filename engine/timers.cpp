@@ -1,5 +1,10 @@
 #include "engine/timers.hpp"
 
+#include "engine/step_graph.hpp"
+
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <chrono>
 
@@ -56,10 +61,38 @@ double StageTimers::total_busy() const {
     return total_of(busy_);
 }
 
-} // namespace engine
+namespace {
+std::int64_t ns_of(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+} // namespace
 
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
+void StageTimers::record_phase_event(const char* name, std::uint64_t step,
+                                     std::chrono::steady_clock::time_point t0) {
+    if (!keep_events) return;
+    const std::int64_t end = ns_of(std::chrono::steady_clock::now());
+    const int thread = tbb::this_task_arena::current_thread_index();
+    record({name, 0, step, ns_of(t0) - origin_ns_, end - origin_ns_, thread < 0 ? 0 : thread});
+}
+
+void StageTimers::record_graph_run(const StepGraph& graph, std::uint64_t step) {
+    const auto& runs = graph.last_runs();
+    const std::int64_t offset = graph.last_start_ns() - origin_ns_;
+    for (std::size_t s = 0; s < graph.stage_count(); ++s) {
+        double busy = 0;
+        for (std::size_t b = 0; b < graph.block_count(); ++b) {
+            const NodeRun& r = runs[s][b];
+            busy += static_cast<double>(r.end_ns - r.start_ns) * 1e-9;
+            if (keep_events && r.end_ns > r.start_ns)
+                record({graph.stages()[s].name, static_cast<std::uint32_t>(b), step,
+                        r.start_ns + offset, r.end_ns + offset, r.thread});
+        }
+        add(graph.stages()[s].name, busy);
+    }
+    add_work_span(graph.work_and_span());
+}
+
+} // namespace engine
 
 namespace engine {
 int active_threads() {

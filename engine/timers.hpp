@@ -4,12 +4,15 @@
 
 #include "engine/critical_path.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
 namespace engine {
+
+class StepGraph;
 
 struct TraceEvent {
     std::string stage;
@@ -36,6 +39,13 @@ public:
     void record(TraceEvent e) {
         if (keep_events) events_.push_back(std::move(e));
     }
+    // A phase the calling thread ran outside the graph (the neighbour rebuild,
+    // the drift): one trace event from t0 to now.
+    void record_phase_event(const char* name, std::uint64_t step,
+                            std::chrono::steady_clock::time_point t0);
+    // The graph's last run: each stage's busy time, its work and span, and
+    // (with keep_events) one trace event per node.
+    void record_graph_run(const StepGraph& graph, std::uint64_t step);
 
     const std::vector<std::string>& order() const { return order_; }
     double busy(const std::string& stage) const; // 0 for a phase

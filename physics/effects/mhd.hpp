@@ -280,15 +280,11 @@ Effect<Dim> divergence_cleaning(double sigma, double clean_factor, double couran
     e.name = "divergence cleaning";
     e.owns = {F::psi_ch, F::psi_ch_half, F::psi_ch_pred, F::dpsi_dt};
     e.pair_terms.push_back(declare_pair_term("cleaning force", CleaningForce{clean_factor}));
-    const Access speed{{F::smoothing_length, F::sound_speed, F::B, F::density}, {}, {}};
+    // c_h = f v_fast, from the fast speed ideal MHD sets at the density stage.
+    const Access speed{{F::smoothing_length, F::signal_speed}, {}, {}};
     auto cleaning_speed = [clean_factor](const FieldView& v) {
-        const double* cs = v.own(F::sound_speed);
-        const auto B = v.own3(F::B);
-        const double* rho = v.own(F::density);
-        return [=](std::size_t i) {
-            const double B2 = B[0][i] * B[0][i] + B[1][i] * B[1][i] + B[2][i] * B[2][i];
-            return clean_factor * std::sqrt(cs[i] * cs[i] + B2 / rho[i]);
-        };
+        const double* vw = v.own(F::signal_speed);
+        return [=](std::size_t i) { return clean_factor * vw[i]; };
     };
     Access source = speed;
     source.own |= FieldSet{F::psi_ch_pred};

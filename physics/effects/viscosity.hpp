@@ -37,24 +37,15 @@ inline std::string switch_name(const ViscositySwitch& s) {
     return names[s.index()];
 }
 
-// The switches' v_sig: c_s, or the fast speed sqrt(c_s^2 + B^2/rho) in MHD.
+// The switches' v_sig: c_s, or in MHD the fast speed sqrt(c_s^2 + B^2/rho)
+// that ideal MHD sets at the density stage (Field::signal_speed).
 struct SwitchSignal {
     bool mhd = false;
-    Access access() const {
-        FieldSet own{Field::sound_speed};
-        if (mhd) own |= FieldSet{Field::B, Field::density};
-        return {own, {}, {}};
-    }
+    Field field() const { return mhd ? Field::signal_speed : Field::sound_speed; }
+    Access access() const { return {{field()}, {}, {}}; }
     auto bind(const FieldView& v) const {
-        const double* cs = v.own(Field::sound_speed);
-        std::array<const double*, 3> B{};
-        const double* rho = nullptr;
-        if (mhd) B = v.own3(Field::B), rho = v.own(Field::density);
-        return [=](std::size_t i) {
-            if (!rho) return cs[i];
-            const double B2 = B[0][i] * B[0][i] + B[1][i] * B[1][i] + B[2][i] * B[2][i];
-            return std::sqrt(cs[i] * cs[i] + B2 / rho[i]);
-        };
+        const double* vw = v.own(field());
+        return [=](std::size_t i) { return vw[i]; };
     }
 };
 
