@@ -59,7 +59,7 @@ target_include_directories(spmhd_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_
 target_link_libraries(spmhd_io PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json)
 
 # apps/common: the run driver shared by the thin apps (sits above engine and io).
-add_library(spmhd_driver apps/common/driver.cpp apps/common/app_main.cpp apps/common/checkpoint.cpp
+add_library(spmhd_driver apps/common/driver.cpp apps/common/options.cpp apps/common/app_main.cpp apps/common/checkpoint.cpp
             apps/common/run_folder.cpp
             apps/common/tube.cpp apps/common/mhd_options.cpp apps/common/dissipation_options.cpp apps/common/validators.cpp
             apps/common/config_check.cpp apps/common/checks.cpp apps/common/stability.cpp)

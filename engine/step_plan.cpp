@@ -114,7 +114,9 @@ std::vector<Stage> StepPlan<Dim>::stages() {
     stage_access_.clear();
     failure_.clear();
     const physics::FieldColumns* cols = &s_.columns;
-    auto view = [&](const std::string& who, const Access& a) { return FieldView(cols, a, who); };
+    auto view = [&](const std::string& who, const Access& a) {
+        return FieldView(cols, a, who, &access_logs_[who]);
+    };
     // The hooks of one stage, with their views.
     auto hooks_at = [&](Stage stage, std::vector<Participant>& who) {
         std::vector<std::pair<physics::BlockBody<Dim>, FieldView>> out;
@@ -221,11 +223,13 @@ std::vector<Stage> StepPlan<Dim>::stages() {
     // Every pair term in one walk, each through its effect's view, then the own-particle terms.
     {
         std::vector<Participant> who{{"pair geometry", force_walk_.geometry}};
+        const Access through_walk{force_walk_.geometry.own, force_walk_.geometry.halo,
+                                  force_walk_.store.writes};
         std::vector<FieldView> term_views;
         for (const auto& e : effects_)
             for (const auto& t : e.pair_terms) {
                 const std::string name = e.name + " (" + t.name + ")";
-                who.push_back({name, t.access});
+                who.push_back({name, t.access, through_walk});
                 term_views.push_back(view(name, t.access));
             }
         who.push_back({"force walk", force_walk_.store});

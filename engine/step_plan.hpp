@@ -18,6 +18,7 @@
 #include "physics/effect.hpp"
 #include "physics/kernels.hpp"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct StepState {
 struct Participant {
     std::string who;
     physics::Access access;
+    // A pair term's reads and writes that go through the force walk, not its
+    // view: the fields the shared pair gathers, the shared sums it adds to.
+    physics::Access through_walk{};
 };
 
 template <int Dim>
@@ -74,6 +78,12 @@ public:
     long density_first_limited() const;
     // Everyone who takes part in each stage, with their declarations
     // (for the dead-work audit and the stage table).
+    // The columns a participant's view has handed out so far (nullptr for
+    // one that reaches the store without a view).
+    const physics::AccessLog* access_log(const std::string& who) const {
+        const auto it = access_logs_.find(who);
+        return it == access_logs_.end() ? nullptr : &it->second;
+    }
     const std::vector<std::pair<std::string, std::vector<Participant>>>& participants() const {
         return participants_;
     }
@@ -93,6 +103,7 @@ private:
     std::vector<std::vector<std::uint32_t>> active_;
     std::vector<std::uint32_t> all_;
     std::vector<std::pair<std::string, std::vector<Participant>>> participants_;
+    std::map<std::string, physics::AccessLog> access_logs_; // by participant, stable addresses
     std::vector<physics::Access> stage_access_;
     // Per stage, per block: the first non-finite output (particle, field).
     std::vector<std::vector<std::pair<long, Field>>> failure_;

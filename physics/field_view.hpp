@@ -11,6 +11,7 @@
 #include "physics/fields.hpp"
 
 #include <array>
+#include <atomic>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -30,6 +31,27 @@ struct Access {
     FieldSet reads() const { return own | halo; }
 };
 
+// Which columns views handed out, by kind: what a stage body actually
+// touches, for the audit that compares it with what it declared
+// (engine/audit.hpp). Set from any thread, relaxed: only the union matters.
+class AccessLog {
+public:
+    enum Kind { own_read, halo_read, write, kinds };
+    void note(Kind k, Field f) {
+        seen_[k][static_cast<std::size_t>(f)].store(true, std::memory_order_relaxed);
+    }
+    FieldSet seen(Kind k) const {
+        FieldSet s;
+        for (std::size_t f = 0; f < seen_[k].size(); ++f)
+            if (seen_[k][f].load(std::memory_order_relaxed)) s.set(static_cast<Field>(f));
+        return s;
+    }
+
+private:
+    std::array<std::array<std::atomic<bool>, static_cast<std::size_t>(Field::count)>, kinds>
+        seen_{};
+};
+
 // Column pointers of the particle store, indexed by field and component
 // (nullptr where not allocated).
 using FieldColumns = std::array<std::array<double*, 3>, static_cast<std::size_t>(Field::count)>;
@@ -37,18 +59,22 @@ using FieldColumns = std::array<std::array<double*, 3>, static_cast<std::size_t>
 class FieldView {
 public:
     FieldView() = default;
-    FieldView(const FieldColumns* columns, Access access, std::string who)
-        : columns_(columns), access_(std::move(access)), who_(std::move(who)) {}
+    // log: where the view notes each column it hands out (none: nullptr).
+    FieldView(const FieldColumns* columns, Access access, std::string who, AccessLog* log = nullptr)
+        : columns_(columns), access_(std::move(access)), who_(std::move(who)), log_(log) {}
 
     // A field of the particle being updated (declared own, halo or written).
     const double* own(Field f, int c = 0) const {
-        return column(f, c, access_.own | access_.halo | access_.writes, "reads");
+        return column(f, c, access_.own | access_.halo | access_.writes, "reads",
+                      AccessLog::own_read);
     }
     // A field read at neighbours: must be declared as a halo read.
     const double* halo(Field f, int c = 0) const {
-        return column(f, c, access_.halo, "reads halo");
+        return column(f, c, access_.halo, "reads halo", AccessLog::halo_read);
     }
-    double* write(Field f, int c = 0) const { return column(f, c, access_.writes, "writes"); }
+    double* write(Field f, int c = 0) const {
+        return column(f, c, access_.writes, "writes", AccessLog::write);
+    }
     // All three components (nullptr past the allocated ones).
     std::array<const double*, 3> own3(Field f) const { return triple(f, false); }
     std::array<const double*, 3> halo3(Field f) const { return triple(f, true); }
@@ -58,7 +84,8 @@ public:
 
 private:
     static std::size_t index(Field f) { return static_cast<std::size_t>(f); }
-    double* column(Field f, int c, const FieldSet& allowed, const char* verb) const {
+    double* column(Field f, int c, const FieldSet& allowed, const char* verb,
+                   AccessLog::Kind kind) const {
         if (!allowed.has(f))
             throw std::logic_error(who_ + " " + verb + " '" + std::string(field_name(f)) +
                                    "' without declaring it");
@@ -66,6 +93,7 @@ private:
         if (!p)
             throw std::logic_error(who_ + " " + verb + " '" + std::string(field_name(f)) +
                                    "' component " + std::to_string(c) + ", which is not allocated");
+        if (log_) log_->note(kind, f);
         return p;
     }
     std::array<const double*, 3> triple(Field f, bool halo) const {
@@ -79,6 +107,7 @@ private:
     const FieldColumns* columns_ = nullptr;
     Access access_;
     std::string who_;
+    AccessLog* log_ = nullptr;
 };
 
 } // namespace physics

@@ -69,8 +69,8 @@ enum class Field : int {
 };
 
 // vector: Dim components; velocity: Dim in hydro, 3 in MHD (1.5D/2.5D);
-// triple: always 3; curl: 1 component in 2D, 3 in 3D, 0 in 1D.
-enum class Shape { scalar, vector, velocity, triple, curl };
+// triple: always 3.
+enum class Shape { scalar, vector, velocity, triple };
 
 struct FieldInfo {
     std::string_view name;
@@ -155,8 +155,6 @@ constexpr int component_count(Field f, int velocity_components = Dim) {
         return velocity_components;
     case Shape::triple:
         return 3;
-    case Shape::curl:
-        return Dim == 1 ? 0 : Dim == 2 ? 1 : 3;
     }
     return 1;
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "apps/common/options.hpp"
+#include "apps/common/stability.hpp"
 #include "engine/simulation.hpp"
 
 #include <nlohmann/json.hpp>
@@ -107,6 +108,29 @@ private:
     void open_energy_csv(const engine::Simulation<Dim>& sim, std::uint64_t keep_rows,
                          const std::string& previous);
     void log_row(const engine::Simulation<Dim>& sim);
+
+    // The steps of execute(): --describe (prints and throws Described), a
+    // restart's state, a snapshot, a checkpoint, the end-of-run message for a
+    // stop or an interruption, and summary.json with the timing table.
+    [[noreturn]] void describe(engine::Simulation<Dim>& sim) const;
+    void resume(engine::Simulation<Dim>& sim, StabilityMonitor<Dim>& monitor);
+    void output(const engine::Simulation<Dim>& sim, StabilityMonitor<Dim>& monitor,
+                const Diagnostics& on_output);
+    void checkpoint(const engine::Simulation<Dim>& sim, const StabilityMonitor<Dim>& monitor) const;
+    void report_stop(const engine::Simulation<Dim>& sim, RunResult& result) const;
+    void write_summary(const engine::Simulation<Dim>& sim, nlohmann::json summary,
+                       RunResult& result, const Diagnostics& final_diagnostics,
+                       std::size_t first_step);
+    std::string checkpoint_path() const { return opt_.out + "/checkpoint.hdf5"; }
+
+    // Where the run is in its outputs: the next snapshot's index and time, and
+    // the energy.csv rows a restart keeps.
+    struct Cursor {
+        int snapshot_index = 0;
+        double next_output = 0;
+        std::uint64_t kept_rows = 0;
+    };
+    Cursor cursor_;
 
     CommonOptions opt_;
     std::string app_;

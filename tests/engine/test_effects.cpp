@@ -1,6 +1,7 @@
 // Effects as declarations: checked field views, effects of the caller's own,
 // the body-force example of docs/adding-an-effect.md and a mid-step global
 // reduction (a graph node with a fixed reduction order).
+#include "engine/audit.hpp"
 #include "physics/physical_dissipation.hpp"
 #include "support/lattice.hpp"
 
@@ -9,6 +10,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -106,12 +108,37 @@ TEST(Effects, BodyForceAcceleratesTheBoxUniformly) {
     EXPECT_LT(worst, 1e-10);
     EXPECT_NEAR(sim.diagnostics()["momentum_x"], mass * g[0] * t, 1e-12);
     EXPECT_NEAR(sim.diagnostics()["momentum_z"], mass * g[2] * t, 1e-12);
-    // The same box without the force stays at rest.
-    engine::Simulation<3> still(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2));
-    still.initialise();
-    for (int s = 0; s < 10; ++s)
-        still.step(0.01);
-    EXPECT_LT(std::fabs(still.diagnostics()["momentum_x"]), 1e-14);
+}
+
+// The body force adds M g t to the momentum of a stirred box, where pressure
+// and viscosity move momentum between particles: the same box without the
+// force keeps its momentum, and the two differ by exactly M g t (a force
+// applied twice, to some particles only, or internal forces that do not
+// cancel pair by pair would all show here).
+TEST(Effects, BodyForceAddsMgtToAStirredBoxsMomentum) {
+    const std::array<double, 3> g{0.3, 0.0, -0.1};
+    const auto run = [](std::optional<engine::BodyForce> force) {
+        auto scene = quiet_scene();
+        scene.body_force = force;
+        auto p = testing_support::cubic_lattice(8, 1.0, 1.2);
+        testing_support::perturb_velocities(p, 0.05, 7);
+        engine::Simulation<3> sim(scene, std::move(p));
+        sim.initialise();
+        const auto& d0 = sim.diagnostics();
+        const std::array<double, 3> p0{d0["momentum_x"], d0["momentum_y"], d0["momentum_z"]};
+        for (int s = 0; s < 10; ++s)
+            sim.step(0.01);
+        const auto& d = sim.diagnostics();
+        return std::array<double, 4>{d["momentum_x"] - p0[0], d["momentum_y"] - p0[1],
+                                     d["momentum_z"] - p0[2], sim.time()};
+    };
+    const auto forced = run(engine::BodyForce{g}), free = run(std::nullopt);
+    const double mass = 1.0, t = forced[3]; // rho 1 in the unit box
+    ASSERT_NEAR(t, free[3], 1e-15);
+    for (int d = 0; d < 3; ++d) {
+        EXPECT_NEAR(free[d], 0.0, 1e-14) << "component " << d;
+        EXPECT_NEAR(forced[d], mass * g[d] * t, 1e-12) << "component " << d;
+    }
 }
 
 TEST(Effects, BodyForceBeyondTheSceneVelocityComponentsIsRejected) {
@@ -303,4 +330,62 @@ TEST(Effects, AnUnbuiltCombinationOfPairTermsIsRefusedNamingTheTerms) {
     EXPECT_NE(what.find("ohmic resistivity"), std::string::npos)
         << "refused with: '" << what << "'";
     EXPECT_NE(what.find("pressure force"), std::string::npos) << what;
+}
+
+namespace {
+// What the audit says of a scene with `extra`, after one step (the views
+// record what the bodies touch as they run).
+std::vector<std::string> audit_with(const physics::Effect<3>& extra) {
+    engine::Simulation<3> sim(quiet_scene(), testing_support::cubic_lattice(8, 1.0, 1.2), {extra});
+    sim.initialise();
+    sim.step(1.0);
+    return engine::over_declarations(sim);
+}
+
+bool mentions(const std::vector<std::string>& lines, const std::string& a, const std::string& b) {
+    for (const auto& l : lines)
+        if (l.find(a) != std::string::npos && l.find(b) != std::string::npos) return true;
+    return false;
+}
+} // namespace
+
+// The audit compares what each body touches through its view with what it
+// declares: a hook that declares a halo read of mass, a read of pressure and
+// a write of dudt it never makes is named for each; the same hook declaring
+// only what it uses is not.
+TEST(Effects, TheAuditNamesDeclaredReadsAndWritesABodyNeverMakes) {
+    const auto hook_effect = [](physics::Access access) {
+        physics::Effect<3> e;
+        e.name = "sloppy hook";
+        e.hooks.push_back({physics::Stage::switches, access,
+                           [](const physics::BlockContext<3>& ctx, const FieldView& v) {
+                               const double* rho = v.own(Field::density);
+                               double s = 0;
+                               for (const std::uint32_t i : ctx.active)
+                                   s += rho[i];
+                               (void)s;
+                           }});
+        return e;
+    };
+    const auto sloppy =
+        audit_with(hook_effect({{Field::density, Field::pressure}, {Field::mass}, {Field::dudt}}));
+    EXPECT_TRUE(mentions(sloppy, "sloppy hook (switches)", "a halo read of 'mass'"));
+    EXPECT_TRUE(mentions(sloppy, "sloppy hook (switches)", "a read of 'pressure'"));
+    EXPECT_TRUE(mentions(sloppy, "sloppy hook (switches)", "a write of 'dudt'"));
+    EXPECT_FALSE(mentions(sloppy, "sloppy hook", "'density'"));
+    const auto lean = audit_with(hook_effect({{Field::density}, {}, {}}));
+    EXPECT_TRUE(lean.empty()) << lean.front();
+}
+
+// A halo read made only at the particle's own index costs graph edges for
+// nothing: the audit names it apart from a read never made.
+TEST(Effects, TheAuditNamesAHaloReadMadeOnlyAtOwnParticles) {
+    physics::Effect<3> e;
+    e.name = "own-only reader";
+    e.hooks.push_back(
+        {physics::Stage::switches,
+         {{}, {Field::density}, {}},
+         [](const physics::BlockContext<3>&, const FieldView& v) { (void)v.own(Field::density); }});
+    const auto lines = audit_with(e);
+    EXPECT_TRUE(mentions(lines, "own-only reader", "it reads only its own particles"));
 }
