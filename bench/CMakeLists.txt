@@ -4,7 +4,7 @@ target_link_libraries(bench_step PRIVATE spmhd_engine spmhd_io)
 
 # Neighbour rebuild phases (sort, permute, tree, queries, merge, halos).
 add_executable(bench_neighbours bench_neighbours.cpp)
-target_link_libraries(bench_neighbours PRIVATE spmhd_engine spmhd_io)
+target_link_libraries(bench_neighbours PRIVATE spmhd_engine spmhd_io spmhd_test_support)
 
 # bench/scaling at its smoke size (tests/bench/test_scaling.py): runs bench_step
 # for strong and weak scaling and checks the CSV columns, the spans' order, both

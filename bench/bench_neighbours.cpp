@@ -10,6 +10,7 @@
 //   bench_neighbours --snapshot out/turbulence/snapshot_0010.hdf5   # a real 3D periodic state
 #include "engine/neighbour_maintenance.hpp"
 #include "io/snapshot.hpp"
+#include "support/reference_neighbours.hpp"
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -138,8 +139,8 @@ int main(int argc, char** argv) {
                 for (int r = 0; r < repeats; ++r) {
                     const auto t0 = std::chrono::steady_clock::now();
                     engine::SearchProfile ph;
-                    kd = engine::kdtree_neighbours<3>(box, xb, nm.search_radii().data(), p.size(),
-                                                      &ph);
+                    kd = testing_support::kdtree_neighbours<3>(box, xb, nm.search_radii().data(),
+                                                               p.size(), &ph);
                     kd_walls.push_back(
                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
                             .count());

@@ -106,16 +106,4 @@ private:
     mutable std::vector<std::uint64_t> key_scratch_; // Morton keys of the positions
 };
 
-// The same lists from nanoflann's KD-tree with periodic images (the engine's
-// first search, kept as a reference for tests and the rebuild benchmark).
-template <int Dim>
-NeighbourLists kdtree_neighbours(const Box<Dim>& box, const std::array<const double*, Dim>& x,
-                                 const double* radius, std::size_t n,
-                                 SearchProfile* profile = nullptr);
-
-// Reference O(n^2) search with the same semantics, for tests.
-template <int Dim>
-NeighbourLists brute_force_neighbours(const Box<Dim>& box, const std::array<const double*, Dim>& x,
-                                      const double* radius, std::size_t n);
-
 } // namespace engine

@@ -5,6 +5,7 @@
 #include "engine/neighbour_maintenance.hpp"
 #include "engine/neighbours.hpp"
 #include "support/lattice.hpp"
+#include "support/reference_neighbours.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -69,7 +70,7 @@ void expect_same_as_brute_force(const engine::Box<Dim>& box, std::size_t n, unsi
         ptr[d] = x[d].data();
 
     const auto tree = engine::NeighbourSearch<Dim>(box).build(ptr, radius.data(), n);
-    const auto brute = engine::brute_force_neighbours<Dim>(box, ptr, radius.data(), n);
+    const auto brute = testing_support::brute_force_neighbours<Dim>(box, ptr, radius.data(), n);
     ASSERT_EQ(tree.offset, brute.offset);
     ASSERT_EQ(tree.index, brute.index);
     EXPECT_GT(tree.total(), n); // the test means something: particles do have neighbours
@@ -116,8 +117,9 @@ TEST(Neighbours, ChunkTreeMatchesKdTreeAndBruteForceOnASortedClumpyCloud) {
     std::array<const double*, 3> x;
     for (int d = 0; d < 3; ++d)
         x[d] = nm.build_positions()[d].data();
-    const auto kd = engine::kdtree_neighbours<3>(box, x, nm.search_radii().data(), n);
-    const auto brute = engine::brute_force_neighbours<3>(box, x, nm.search_radii().data(), n);
+    const auto kd = testing_support::kdtree_neighbours<3>(box, x, nm.search_radii().data(), n);
+    const auto brute =
+        testing_support::brute_force_neighbours<3>(box, x, nm.search_radii().data(), n);
     ASSERT_EQ(nm.lists().offset, brute.offset);
     ASSERT_EQ(nm.lists().index, brute.index);
     ASSERT_EQ(kd.index, brute.index);
@@ -161,7 +163,8 @@ void expect_exact_lists_from_curve_cells(unsigned seed) {
     std::array<const double*, Dim> x;
     for (int d = 0; d < Dim; ++d)
         x[d] = nm.build_positions()[d].data();
-    const auto brute = engine::brute_force_neighbours<Dim>(box, x, nm.search_radii().data(), n);
+    const auto brute =
+        testing_support::brute_force_neighbours<Dim>(box, x, nm.search_radii().data(), n);
     ASSERT_EQ(nm.lists().offset, brute.offset);
     ASSERT_EQ(nm.lists().index, brute.index);
     EXPECT_GT(nm.lists().total(), 4 * n);
@@ -184,7 +187,8 @@ void expect_exact_lists_from_curve_cells(unsigned seed) {
     engine::SearchProfile profile;
     const auto shuffled = engine::NeighbourSearch<Dim>(box).build(xsp, rs.data(), n, &profile);
     EXPECT_EQ(profile.leaves, (n + 15) / 16);
-    EXPECT_EQ(shuffled.index, engine::brute_force_neighbours<Dim>(box, xsp, rs.data(), n).index);
+    EXPECT_EQ(shuffled.index,
+              testing_support::brute_force_neighbours<Dim>(box, xsp, rs.data(), n).index);
 }
 
 TEST(Neighbours, ExactListsFromCurveCells1D) {
