@@ -108,173 +108,173 @@ Stage StepPlan<Dim>::make_stage(std::string name, const std::vector<Participant>
 }
 
 template <int Dim>
-std::vector<Stage> StepPlan<Dim>::stages() {
-    using physics::Stage;
-    participants_.clear();
-    stage_access_.clear();
-    failure_.clear();
-    const physics::FieldColumns* cols = &s_.columns;
-    auto view = [&](const std::string& who, const Access& a) {
-        return FieldView(cols, a, who, &access_logs_[who]);
-    };
-    // The hooks of one stage, with their views.
-    auto hooks_at = [&](Stage stage, std::vector<Participant>& who) {
-        std::vector<std::pair<physics::BlockBody<Dim>, FieldView>> out;
-        for (const auto& e : effects_)
-            for (const auto& h : e.hooks)
-                if (h.stage == stage) {
-                    const std::string name = e.name + " (" + physics::stage_name(stage) + ")";
-                    who.push_back({name, h.access});
-                    out.emplace_back(h.run, view(name, h.access));
-                }
-        return out;
-    };
-    std::vector<engine::Stage> st;
-    // A stage made of hooks alone: per block, or one global node over every particle.
-    auto add_hook_stage = [&](const char* name, Stage stage, bool global,
-                              bool holds_back_all = true) {
-        std::vector<Participant> who;
-        auto hooks = hooks_at(stage, who);
-        if (hooks.empty()) return;
-        // Stages before the density solve see the candidate lists only.
-        const bool compacted = stage != Stage::external && stage != Stage::external_reduce;
-        st.push_back(make_stage(
-            name, who,
-            [this, hooks, global, compacted](std::size_t b) {
-                const std::size_t block = global ? active_.size() : b; // global: every particle
-                const auto ctx = compacted ? context(block) : candidate_context(block);
-                for (const auto& [run, v] : hooks)
-                    run(ctx, v);
-            },
-            global, holds_back_all));
-    };
-    // Forces that need only positions and time (driving): first in the list
-    // but sharing no field with the density solve, so they run beside it. The
-    // global mean removal keeps its results in declared fields: no barrier.
-    add_hook_stage("external", Stage::external, false);
-    add_hook_stage("external reduce", Stage::external_reduce, true, false);
-    std::visit(
-        [&](auto kernel) {
-            using K = decltype(kernel);
-            // Density and grad-h, then the equation of state and what else needs rho.
-            {
-                std::vector<Participant> who{{"density solve", passes::density_access()}};
-                auto hooks = hooks_at(Stage::density, who);
-                const FieldView solve = view("density solve", passes::density_access());
-                st.push_back(make_stage("density", who, [this, solve, hooks](std::size_t b) {
-                    const auto ctx = candidate_context(b);
-                    const auto t = passes::density_block<Dim, K>(
-                        ctx, solve, s_.neighbours.search_radius(), s_.neighbours.dmax(), s_.hfact,
-                        s_.h_tolerance);
-                    block_evals_[b] = t.evaluations;
-                    block_bisections_[b] = t.bisections;
-                    block_unconverged_[b] = t.unconverged;
-                    block_first_limited_[b] = t.first_limited;
-                    block_h_limited_[b] = t.h_limited;
-                    for (const auto& [run, v] : hooks)
-                        run(ctx, v);
-                }));
+FieldView StepPlan<Dim>::view(const std::string& who, const Access& a) {
+    return FieldView(&s_.columns, a, who, &access_logs_[who]);
+}
+
+// The hooks of one stage, with their views.
+template <int Dim>
+typename StepPlan<Dim>::Hooks StepPlan<Dim>::hooks_at(physics::Stage stage,
+                                                      std::vector<Participant>& who) {
+    Hooks out;
+    for (const auto& e : effects_)
+        for (const auto& h : e.hooks)
+            if (h.stage == stage) {
+                const std::string name = e.name + " (" + physics::stage_name(stage) + ")";
+                who.push_back({name, h.access});
+                out.emplace_back(h.run, view(name, h.access));
             }
-            // The interaction lists, once every neighbour's h is final: every
-            // later walk skips the candidates outside both supports.
-            {
-                const Access pairs{{Field::position, Field::smoothing_length},
-                                   {Field::position, Field::smoothing_length},
-                                   {}};
-                const FieldView v = view("interaction lists", pairs);
-                auto stage = make_stage(
-                    "interactions", {{"interaction lists", pairs}}, [this, v](std::size_t b) {
-                        std::array<const double*, Dim> x;
-                        for (int d = 0; d < Dim; ++d)
-                            x[d] = v.halo(Field::position, d);
-                        const auto active = candidate_context(b).active;
-                        if (active.empty()) return;
-                        s_.neighbours.compact(active.front(), active.back() + 1, x,
-                                              v.halo(Field::smoothing_length), s_.wrap);
-                    });
-                stage.precedes_own = true;
-                st.push_back(std::move(stage));
-            }
-            // One gradient walk for every term the effects ask for; none, no stage.
-            {
-                std::vector<Participant> who;
-                std::vector<std::pair<const physics::GradientTerm<Dim>*, FieldView>> terms;
-                for (const auto& e : effects_)
-                    for (const auto& t : e.gradient_terms) {
-                        who.push_back({e.name + " (gradients)", t.access});
-                        terms.emplace_back(&t, view(e.name + " (gradients)", t.access));
-                    }
-                if (!terms.empty()) {
-                    who.insert(who.begin(), {"kernel pairs", passes::gradient_geometry_access()});
-                    const FieldView geometry =
-                        view("kernel pairs", passes::gradient_geometry_access());
-                    st.push_back(
-                        make_stage("gradients", who, [this, geometry, terms](std::size_t b) {
-                            std::vector<passes::BoundGradientTerm<Dim>> bound;
-                            for (const auto& [t, v] : terms)
-                                bound.push_back(t->bind(v));
-                            passes::gradient_block<Dim, K>(context(b), geometry, bound);
-                        }));
-                }
-            }
-            add_hook_stage("switches", Stage::switches, false);
-        },
-        s_.kernel);
-    // Every pair term in one walk, each through its effect's view, then the own-particle terms.
-    {
-        std::vector<Participant> who{{"pair geometry", force_walk_.geometry}};
-        const Access through_walk{force_walk_.geometry.own, force_walk_.geometry.halo,
-                                  force_walk_.store.writes};
-        std::vector<FieldView> term_views;
-        for (const auto& e : effects_)
-            for (const auto& t : e.pair_terms) {
-                const std::string name = e.name + " (" + t.name + ")";
-                who.push_back({name, t.access, through_walk});
-                term_views.push_back(view(name, t.access));
-            }
-        who.push_back({"force walk", force_walk_.store});
-        std::vector<std::pair<const physics::ForceTerm<Dim>*, FieldView>> terms;
-        for (const auto& e : effects_)
-            for (const auto& t : e.force_terms) {
-                who.push_back({e.name + " (forces)", t.access});
-                terms.emplace_back(&t, view(e.name + " (forces)", t.access));
-            }
-        const FieldView geometry = view("pair geometry", force_walk_.geometry);
-        const FieldView store = view("force walk", force_walk_.store);
-        st.push_back(
-            make_stage("forces", who, [this, geometry, store, term_views, terms](std::size_t b) {
-                std::vector<passes::BoundForceTerm<Dim>> bound;
-                for (const auto& [t, v] : terms)
-                    bound.push_back(t->bind(v));
-                force_walk_.run(context(b), geometry, store, term_views, bound);
-            }));
-    }
-    // Global reductions between the forces and the kick: one node, block order.
-    add_hook_stage("reduce", Stage::reduce, true);
-    // Closing kick of every evolved variable and the timestep limits.
-    {
-        std::vector<Participant> who;
-        auto hooks = hooks_at(Stage::integrate, who);
-        who.push_back({"closing kick", s_.integrator.closing_access()});
-        std::vector<std::pair<const physics::TimestepLimit<Dim>*, FieldView>> limits;
-        for (const auto& e : effects_)
-            for (const auto& l : e.timestep_limits) {
-                const std::string name = e.name + " (" + l.name + " timestep)";
-                who.push_back({name, l.access});
-                limits.emplace_back(&l, view(name, l.access));
-            }
-        st.push_back(make_stage("integrate", who, [this, hooks, limits](std::size_t b) {
-            const auto ctx = context(b);
+    return out;
+}
+
+// A stage made of hooks alone: per block, or one global node over every particle.
+template <int Dim>
+void StepPlan<Dim>::add_hook_stage(std::vector<Stage>& st, const char* name, physics::Stage stage,
+                                   bool global, bool holds_back_all) {
+    std::vector<Participant> who;
+    auto hooks = hooks_at(stage, who);
+    if (hooks.empty()) return;
+    // Stages before the density solve see the candidate lists only.
+    const bool compacted =
+        stage != physics::Stage::external && stage != physics::Stage::external_reduce;
+    st.push_back(make_stage(
+        name, who,
+        [this, hooks, global, compacted](std::size_t b) {
+            const std::size_t block = global ? active_.size() : b; // global: every particle
+            const auto ctx = compacted ? context(block) : candidate_context(block);
             for (const auto& [run, v] : hooks)
                 run(ctx, v);
-            s_.integrator.close(s_.particles, s_.dt, ctx.active);
-            double dt = std::numeric_limits<double>::infinity();
-            for (const auto& [l, v] : limits)
-                dt = std::min(dt, l->min_dt(ctx, v));
-            block_dt_[b] = dt;
+        },
+        global, holds_back_all));
+}
+
+// Density and grad-h, then the equation of state and what else needs rho.
+template <int Dim>
+template <class K>
+void StepPlan<Dim>::add_density_stage(std::vector<Stage>& st) {
+    using physics::Stage;
+    std::vector<Participant> who{{"density solve", passes::density_access()}};
+    auto hooks = hooks_at(Stage::density, who);
+    const FieldView solve = view("density solve", passes::density_access());
+    st.push_back(make_stage("density", who, [this, solve, hooks](std::size_t b) {
+        const auto ctx = candidate_context(b);
+        const auto t =
+            passes::density_block<Dim, K>(ctx, solve, s_.neighbours.search_radius(),
+                                          s_.neighbours.dmax(), s_.hfact, s_.h_tolerance);
+        block_evals_[b] = t.evaluations;
+        block_bisections_[b] = t.bisections;
+        block_unconverged_[b] = t.unconverged;
+        block_first_limited_[b] = t.first_limited;
+        block_h_limited_[b] = t.h_limited;
+        for (const auto& [run, v] : hooks)
+            run(ctx, v);
+    }));
+}
+
+// The interaction lists, once every neighbour's h is final: every
+// later walk skips the candidates outside both supports.
+template <int Dim>
+void StepPlan<Dim>::add_interactions_stage(std::vector<Stage>& st) {
+    const Access pairs{
+        {Field::position, Field::smoothing_length}, {Field::position, Field::smoothing_length}, {}};
+    const FieldView v = view("interaction lists", pairs);
+    auto stage =
+        make_stage("interactions", {{"interaction lists", pairs}}, [this, v](std::size_t b) {
+            std::array<const double*, Dim> x;
+            for (int d = 0; d < Dim; ++d)
+                x[d] = v.halo(Field::position, d);
+            const auto active = candidate_context(b).active;
+            if (active.empty()) return;
+            s_.neighbours.compact(active.front(), active.back() + 1, x,
+                                  v.halo(Field::smoothing_length), s_.wrap);
+        });
+    stage.precedes_own = true;
+    st.push_back(std::move(stage));
+}
+
+// One gradient walk for every term the effects ask for; none, no stage.
+template <int Dim>
+template <class K>
+void StepPlan<Dim>::add_gradient_stage(std::vector<Stage>& st) {
+    std::vector<Participant> who;
+    std::vector<std::pair<const physics::GradientTerm<Dim>*, FieldView>> terms;
+    for (const auto& e : effects_)
+        for (const auto& t : e.gradient_terms) {
+            who.push_back({e.name + " (gradients)", t.access});
+            terms.emplace_back(&t, view(e.name + " (gradients)", t.access));
+        }
+    if (!terms.empty()) {
+        who.insert(who.begin(), {"kernel pairs", passes::gradient_geometry_access()});
+        const FieldView geometry = view("kernel pairs", passes::gradient_geometry_access());
+        st.push_back(make_stage("gradients", who, [this, geometry, terms](std::size_t b) {
+            std::vector<passes::BoundGradientTerm<Dim>> bound;
+            for (const auto& [t, v] : terms)
+                bound.push_back(t->bind(v));
+            passes::gradient_block<Dim, K>(context(b), geometry, bound);
         }));
     }
-    // Subcycles: one global node whose walks each run on every block before the next.
+}
+
+// Every pair term in one walk, each through its effect's view, then the own-particle terms.
+template <int Dim>
+void StepPlan<Dim>::add_force_stage(std::vector<Stage>& st) {
+    std::vector<Participant> who{{"pair geometry", force_walk_.geometry}};
+    const Access through_walk{force_walk_.geometry.own, force_walk_.geometry.halo,
+                              force_walk_.store.writes};
+    std::vector<FieldView> term_views;
+    for (const auto& e : effects_)
+        for (const auto& t : e.pair_terms) {
+            const std::string name = e.name + " (" + t.name + ")";
+            who.push_back({name, t.access, through_walk});
+            term_views.push_back(view(name, t.access));
+        }
+    who.push_back({"force walk", force_walk_.store});
+    std::vector<std::pair<const physics::ForceTerm<Dim>*, FieldView>> terms;
+    for (const auto& e : effects_)
+        for (const auto& t : e.force_terms) {
+            who.push_back({e.name + " (forces)", t.access});
+            terms.emplace_back(&t, view(e.name + " (forces)", t.access));
+        }
+    const FieldView geometry = view("pair geometry", force_walk_.geometry);
+    const FieldView store = view("force walk", force_walk_.store);
+    st.push_back(
+        make_stage("forces", who, [this, geometry, store, term_views, terms](std::size_t b) {
+            std::vector<passes::BoundForceTerm<Dim>> bound;
+            for (const auto& [t, v] : terms)
+                bound.push_back(t->bind(v));
+            force_walk_.run(context(b), geometry, store, term_views, bound);
+        }));
+}
+
+// Closing kick of every evolved variable and the timestep limits.
+template <int Dim>
+void StepPlan<Dim>::add_integrate_stage(std::vector<Stage>& st) {
+    using physics::Stage;
+    std::vector<Participant> who;
+    auto hooks = hooks_at(Stage::integrate, who);
+    who.push_back({"closing kick", s_.integrator.closing_access()});
+    std::vector<std::pair<const physics::TimestepLimit<Dim>*, FieldView>> limits;
+    for (const auto& e : effects_)
+        for (const auto& l : e.timestep_limits) {
+            const std::string name = e.name + " (" + l.name + " timestep)";
+            who.push_back({name, l.access});
+            limits.emplace_back(&l, view(name, l.access));
+        }
+    st.push_back(make_stage("integrate", who, [this, hooks, limits](std::size_t b) {
+        const auto ctx = context(b);
+        for (const auto& [run, v] : hooks)
+            run(ctx, v);
+        s_.integrator.close(s_.particles, s_.dt, ctx.active);
+        double dt = std::numeric_limits<double>::infinity();
+        for (const auto& [l, v] : limits)
+            dt = std::min(dt, l->min_dt(ctx, v));
+        block_dt_[b] = dt;
+    }));
+}
+
+// Subcycles: one global node whose walks each run on every block before the next.
+template <int Dim>
+void StepPlan<Dim>::add_subcycle_stages(std::vector<Stage>& st) {
     for (const auto& e : effects_)
         for (const auto& sc : e.subcycles) {
             if (sc.rounds <= 0) continue;
@@ -297,6 +297,35 @@ std::vector<Stage> StepPlan<Dim>::stages() {
                 },
                 true));
         }
+}
+
+// One builder per pass, in the order the graph runs them.
+template <int Dim>
+std::vector<Stage> StepPlan<Dim>::stages() {
+    using physics::Stage;
+    participants_.clear();
+    stage_access_.clear();
+    failure_.clear();
+    std::vector<engine::Stage> st;
+    // Forces that need only positions and time (driving): first in the list
+    // but sharing no field with the density solve, so they run beside it. The
+    // global mean removal keeps its results in declared fields: no barrier.
+    add_hook_stage(st, "external", Stage::external, false);
+    add_hook_stage(st, "external reduce", Stage::external_reduce, true, false);
+    std::visit(
+        [&](auto kernel) {
+            using K = decltype(kernel);
+            add_density_stage<K>(st);
+            add_interactions_stage(st);
+            add_gradient_stage<K>(st);
+        },
+        s_.kernel);
+    add_hook_stage(st, "switches", Stage::switches, false);
+    add_force_stage(st);
+    // Global reductions between the forces and the kick: one node, block order.
+    add_hook_stage(st, "reduce", Stage::reduce, true);
+    add_integrate_stage(st);
+    add_subcycle_stages(st);
     st.push_back(make_stage("diagnostics", {{"diagnostics", s_.diagnostics.access()}},
                             [this](std::size_t b) { s_.diagnostics.block(context(b)); }));
     for (auto& f : failure_)

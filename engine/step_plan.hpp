@@ -96,6 +96,21 @@ private:
     Stage make_stage(std::string name, const std::vector<Participant>& who,
                      std::function<void(std::size_t)> body, bool global = false,
                      bool holds_back_all = true);
+    // The builders of stages(), one per pass, each adding its stage (none
+    // when no effect needs it) with its participants and their views.
+    using Hooks = std::vector<std::pair<physics::BlockBody<Dim>, physics::FieldView>>;
+    physics::FieldView view(const std::string& who, const physics::Access& a);
+    Hooks hooks_at(physics::Stage stage, std::vector<Participant>& who);
+    void add_hook_stage(std::vector<Stage>& st, const char* name, physics::Stage stage, bool global,
+                        bool holds_back_all = true);
+    template <class K>
+    void add_density_stage(std::vector<Stage>& st);
+    void add_interactions_stage(std::vector<Stage>& st);
+    template <class K>
+    void add_gradient_stage(std::vector<Stage>& st);
+    void add_force_stage(std::vector<Stage>& st);
+    void add_integrate_stage(std::vector<Stage>& st);
+    void add_subcycle_stages(std::vector<Stage>& st);
 
     const std::vector<physics::Effect<Dim>>& effects_;
     StepState<Dim> s_;
