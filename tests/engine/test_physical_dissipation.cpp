@@ -4,7 +4,9 @@
 //   - a shear wave v_y = A sin(kx) obeys dv_y/dt = nu d2v_y/dx2 and decays as
 //     exp(-nu k^2 t) (no pressure: it does not compress);
 //   - a field mode B_y = A sin(kx) with v = 0 obeys dB_y/dt = eta d2B_y/dx2 and
-//     decays as exp(-eta k^2 t) (its magnetic pressure is O(A^2)).
+//     decays as exp(-eta k^2 t) (its magnetic pressure is O(A^2));
+//   - a longitudinal mode v = A khat sin(k.x), along x and along the diagonal,
+//     decays at (nu + zeta) k^2, which checks the bulk viscosity.
 // Each decay rate is fitted to the amplitude of every step and must be within
 // 2 % at two resolutions. A sheared lattice is not free to slide: its
 // pressure pushes it back, and without viscosity the shear mode oscillates
@@ -18,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -47,18 +50,6 @@ engine::Scene<2> inviscid_scene(bool mhd, double sound_speed = cs) {
     return scene;
 }
 
-// sum f sin(kx) / sum sin^2(kx): equal masses on a lattice that hardly moves.
-double sine_amplitude(const engine::Particles<2>& p, const double* f) {
-    const double* x = p.col(Field::position, 0);
-    double num = 0, den = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const double w = std::sin(k * x[i]);
-        num += f[i] * w;
-        den += w * w;
-    }
-    return num / den;
-}
-
 // The least-squares slope of ln(amplitude) against t: the decay rate.
 double fitted_rate(const std::vector<double>& t, const std::vector<double>& a) {
     double st = 0, sy = 0, stt = 0, sty = 0;
@@ -76,25 +67,58 @@ struct Decay {
     bool monotonic = true; // the amplitude fell at every step
 };
 
-// Runs the lattice with field `f` (velocity_y or B_y) = A sin(kx) to t_end.
-Decay decay_of(engine::Scene<2> scene, int n, Field f, double t_end) {
-    const bool mhd = scene.mhd.has_value();
-    auto p = testing_support::square_lattice(n, 1.0, 1.2,
+// A sine mode f = amp e sin(k.x), k = 2 pi (mx, my) on the periodic unit
+// square; e = (0, 1) with k along x is the transverse mode of the tests below.
+struct Mode {
+    Field f = Field::velocity;
+    int mx = 1, my = 0;
+    std::array<double, 2> e{0.0, 1.0};
+    double amp = amplitude;
+    double phase(const double* x, const double* y, std::size_t i) const {
+        return k * (mx * x[i] + my * y[i]);
+    }
+    double k2() const { return k * k * (mx * mx + my * my); }
+};
+
+// An n^2 lattice at rest carrying `mode`; B is allocated, and v has three
+// components, in MHD.
+engine::Particles<2> sine_mode(int n, bool mhd, const Mode& mode, double hfact = 1.2) {
+    auto p = testing_support::square_lattice(n, 1.0, hfact,
                                              mhd ? engine::FieldSet{Field::B} : engine::FieldSet{});
     if (mhd) p.set_velocity_components(3);
-    double* column = p.col(f, 1);
+    const double *x = p.col(Field::position, 0), *y = p.col(Field::position, 1);
     for (std::size_t i = 0; i < p.size(); ++i)
-        column[i] = amplitude * std::sin(k * p.col(Field::position, 0)[i]);
-    engine::Simulation<2> sim(scene, std::move(p));
+        for (int c = 0; c < 2; ++c)
+            p.col(mode.f, c)[i] = mode.amp * mode.e[c] * std::sin(mode.phase(x, y, i));
+    return p;
+}
+
+// The mode's amplitude: sum (e.f) sin(k.x) / sum sin^2(k.x), equal masses on
+// a lattice that hardly moves.
+double mode_amplitude(const engine::Particles<2>& p, const Mode& mode) {
+    const double *x = p.col(Field::position, 0), *y = p.col(Field::position, 1);
+    const double *f0 = p.col(mode.f, 0), *f1 = p.col(mode.f, 1);
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double w = std::sin(mode.phase(x, y, i));
+        num += (mode.e[0] * f0[i] + mode.e[1] * f1[i]) * w;
+        den += w * w;
+    }
+    return num / den;
+}
+
+// Runs the lattice carrying `mode` to t_end and fits its decay rate.
+Decay decay_of(engine::Scene<2> scene, int n, const Mode& mode, double t_end) {
+    engine::Simulation<2> sim(
+        scene, sine_mode(n, scene.mhd.has_value(), mode, scene.numerics.resolved_hfact()));
     sim.initialise();
     std::vector<double> t, a;
     Decay d;
     const auto record = [&] {
-        const auto& q = sim.particles();
-        const double amp = sine_amplitude(q, q.col(f, 1));
-        if (!a.empty() && !(amp < a.back())) d.monotonic = false;
+        const double now = mode_amplitude(sim.particles(), mode);
+        if (!a.empty() && !(now < a.back())) d.monotonic = false;
         t.push_back(sim.time());
-        a.push_back(amp);
+        a.push_back(now);
     };
     record();
     while (sim.time() < t_end - 1e-12) {
@@ -112,7 +136,7 @@ TEST(PhysicalDissipation, ShearWaveDecaysAtNuK2AtTwoResolutions) {
     for (const int n : {32, 64}) {
         auto scene = inviscid_scene(false, shear_cs);
         scene.physical_viscosity = engine::ExplicitViscosity{nu, 0.0};
-        const Decay d = decay_of(scene, n, Field::velocity, 0.4 / expected);
+        const Decay d = decay_of(scene, n, Mode{}, 0.4 / expected);
         std::printf("shear wave n = %d: rate %.6f, nu k^2 %.6f, ratio %.5f, %zu steps\n", n, d.rate,
                     expected, d.rate / expected, d.steps);
         EXPECT_NEAR(d.rate / expected, 1.0, 0.02) << "n = " << n;
@@ -125,7 +149,7 @@ TEST(PhysicalDissipation, FieldModeDecaysAtEtaK2AtTwoResolutions) {
     for (const int n : {32, 64}) {
         auto scene = inviscid_scene(true);
         scene.ohmic_resistivity = engine::ExplicitResistivity{eta};
-        const Decay d = decay_of(scene, n, Field::B, 0.4 / expected);
+        const Decay d = decay_of(scene, n, Mode{.f = Field::B}, 0.4 / expected);
         std::printf("field mode n = %d: rate %.6f, eta k^2 %.6f, ratio %.5f, %zu steps\n", n,
                     d.rate, expected, d.rate / expected, d.steps);
         EXPECT_NEAR(d.rate / expected, 1.0, 0.02) << "n = " << n;
@@ -133,13 +157,80 @@ TEST(PhysicalDissipation, FieldModeDecaysAtEtaK2AtTwoResolutions) {
     }
 }
 
+// The rate at which the discrete operator itself damps a longitudinal mode
+// v = A khat sin(k.x) on the uniform lattice, where every particle is alike
+// (K_ab = 1/rho, F_bar = F/Omega), summed over the neighbours of particle 0:
+//   lambda = -(m/rho) / Omega sum_b F(r_ab) / r_ab (1 - cos k.x_ab) [c_v + c_r (khat.rhat)^2].
+double lattice_rate(const engine::Particles<2>& p, const Mode& mode,
+                    const physics::PhysicalViscosity& term) {
+    using Kernel = physics::CubicSpline;
+    const double *x = p.col(Field::position, 0), *y = p.col(Field::position, 1);
+    const double h = p.col(Field::smoothing_length)[0], rho = p.col(Field::density)[0];
+    const double inv_omega = p.col(Field::inv_omega_rho2)[0] * rho * rho;
+    const double kx = k * mode.mx, ky = k * mode.my, kk = std::hypot(kx, ky);
+    double sum = 0;
+    for (std::size_t b = 1; b < p.size(); ++b) {
+        const double dx = x[0] - x[b] - std::round(x[0] - x[b]);
+        const double dy = y[0] - y[b] - std::round(y[0] - y[b]);
+        const double r = std::hypot(dx, dy);
+        if (r >= Kernel::radius * h) continue;
+        const double F = Kernel::norm<2>() * Kernel::dw(r / h) / (h * h * h);
+        const double along = (kx * dx + ky * dy) / (kk * r);
+        sum += F / r * (1.0 - std::cos(kx * dx + ky * dy)) * (term.c_v + term.c_r * along * along);
+    }
+    return -p.col(Field::mass)[0] / rho * inv_omega * sum;
+}
+
+// A longitudinal mode tests what the shear wave cannot: the bulk viscosity
+// and the (v_ab.rhat) rhat part of the term. In 2D it obeys
+// dv/dt = [(2 - 2/d) nu + zeta] grad div v, a decay at (nu + zeta) k^2; at
+// nu = 0.004, zeta = 0.006 dropping zeta moves that by 60 %, and a c_r of
+// d beta for (d+2) beta by 45 %. On a square lattice the (khat.rhat)^2 sum is
+// not isotropic (its fourth moment has a cos 4 theta part), so a mode along x
+// decays about 5 % fast and one along the diagonal 6 % slow, at any n for
+// this hfact. Two checks, bounds set before the runs:
+//   - the engine damps each mode at the rate its own discrete operator gives
+//     on this lattice (lattice_rate) within 1 %: what is left out there, the
+//     pressure's push (omega^2 / lambda^2 = 2e-3 at c_s = 0.003), the advection
+//     (A = 1e-4) and the time stepping, is well below that;
+//   - the mean over the two directions, where the cos 4 theta part cancels,
+//     is (nu + zeta) k^2 within 2 %, the bound of the transverse tests.
+TEST(PhysicalDissipation, LongitudinalModesDecayAtNuPlusZetaK2) {
+    const double nu = 0.004, zeta = 0.006, r = 1.0 / std::numbers::sqrt2;
+    const auto term = physics::PhysicalViscosity::of_dimension(nu, zeta, 2);
+    const Mode along_x{.mx = 1, .my = 0, .e = {1.0, 0.0}, .amp = 1e-4};
+    const Mode diagonal{.mx = 1, .my = 1, .e = {r, r}, .amp = 1e-4};
+    for (const int n : {32, 64}) {
+        auto scene = inviscid_scene(false, 0.003);
+        scene.physical_viscosity = engine::ExplicitViscosity{nu, zeta};
+        double mean = 0;
+        for (const Mode& mode : {along_x, diagonal}) {
+            const double continuum = (nu + zeta) * mode.k2();
+            engine::Simulation<2> initial(scene, sine_mode(n, false, mode));
+            initial.initialise();
+            const double lattice = lattice_rate(initial.particles(), mode, term);
+            const Decay d = decay_of(scene, n, mode, 0.4 / continuum);
+            std::printf("longitudinal k = (%d, %d) n = %d: rate %.6f, lattice operator %.6f "
+                        "(ratio %.5f), (nu + zeta) k^2 %.6f (ratio %.5f), %zu steps\n",
+                        mode.mx, mode.my, n, d.rate, lattice, d.rate / lattice, continuum,
+                        d.rate / continuum, d.steps);
+            EXPECT_NEAR(d.rate / lattice, 1.0, 0.01)
+                << "k = (" << mode.mx << ", " << mode.my << "), n = " << n;
+            EXPECT_TRUE(d.monotonic) << "n = " << n;
+            mean += 0.5 * d.rate / continuum;
+        }
+        std::printf("longitudinal n = %d: mean over the two directions / (nu + zeta) k^2 %.5f\n", n,
+                    mean);
+        EXPECT_NEAR(mean, 1.0, 0.02) << "n = " << n;
+    }
+}
+
 // Without the terms, the same modes keep their amplitude: what decays above
 // is the physical dissipation, not the scheme.
 TEST(PhysicalDissipation, WithoutTheTermsTheModesDoNotDecay) {
     const double shear_rate = 1e-2 * k * k, field_rate = 2e-3 * k * k; // the tests above
-    const Decay shear =
-        decay_of(inviscid_scene(false, shear_cs), 32, Field::velocity, 0.4 / shear_rate);
-    const Decay field = decay_of(inviscid_scene(true), 32, Field::B, 0.4 / field_rate);
+    const Decay shear = decay_of(inviscid_scene(false, shear_cs), 32, Mode{}, 0.4 / shear_rate);
+    const Decay field = decay_of(inviscid_scene(true), 32, Mode{.f = Field::B}, 0.4 / field_rate);
     std::printf("no terms: shear rate %.3g (nu k^2 %.3g), field rate %.3g (eta k^2 %.3g)\n",
                 shear.rate, shear_rate, field.rate, field_rate);
     EXPECT_LT(std::abs(shear.rate), 0.01 * shear_rate);
@@ -170,13 +261,8 @@ TEST(PhysicalDissipation, DiffusionTimestepLimitsBindWhenNuOrEtaIsLarge) {
         if (c.nu > 0 || c.zeta > 0)
             scene.physical_viscosity = engine::ExplicitViscosity{c.nu, c.zeta};
         if (mhd) scene.ohmic_resistivity = engine::ExplicitResistivity{c.eta};
-        auto p = testing_support::square_lattice(
-            32, 1.0, 1.2, mhd ? engine::FieldSet{Field::B} : engine::FieldSet{});
-        if (mhd) p.set_velocity_components(3);
         const Field f = mhd ? Field::B : Field::velocity;
-        for (std::size_t i = 0; i < p.size(); ++i)
-            p.col(f, 1)[i] = amplitude * std::sin(k * p.col(Field::position, 0)[i]);
-        engine::Simulation<2> sim(scene, std::move(p));
+        engine::Simulation<2> sim(scene, sine_mode(32, mhd, Mode{.f = f}));
         sim.initialise();
         const double courant = 0.3 * h_min(sim.particles()) / cs;
         double previous = amplitude;
@@ -186,7 +272,7 @@ TEST(PhysicalDissipation, DiffusionTimestepLimitsBindWhenNuOrEtaIsLarge) {
             ASSERT_LT(sim.next_dt(), 0.02 * courant) << c.name;
             sim.step(1.0);
             const auto& q = sim.particles();
-            const double a = sine_amplitude(q, q.col(f, 1));
+            const double a = mode_amplitude(q, Mode{.f = f});
             ASSERT_LT(a, previous) << c.name << ", step " << s;
             ASSERT_GT(a, 0.0) << c.name << ", step " << s;
             previous = a;
