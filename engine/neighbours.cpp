@@ -2,6 +2,7 @@
 
 #include "engine/leaf_pairs.hpp"
 #include "engine/morton.hpp"
+#include "engine/timers.hpp"
 
 #include "physics/keep_where.hpp"
 #include "physics/periodic.hpp"
@@ -13,7 +14,6 @@
 #endif
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -22,20 +22,6 @@
 #include <string>
 
 namespace engine {
-namespace {
-
-// Seconds since the last call (or construction): one phase of a search.
-struct Lap {
-    std::chrono::steady_clock::time_point t = std::chrono::steady_clock::now();
-    double operator()() {
-        const auto now = std::chrono::steady_clock::now();
-        const double s = std::chrono::duration<double>(now - t).count();
-        t = now;
-        return s;
-    }
-};
-
-} // namespace
 
 SupportExceedsBox::SupportExceedsBox(int axis_, double length_, double radius_)
     : std::invalid_argument("periodic box length " + std::to_string(length_) + " along axis " +

@@ -14,6 +14,17 @@ namespace engine {
 
 class StepGraph;
 
+// Seconds since the last call (or construction): one phase of a timed run.
+struct Lap {
+    std::chrono::steady_clock::time_point t = std::chrono::steady_clock::now();
+    double operator()() {
+        const auto now = std::chrono::steady_clock::now();
+        const double s = std::chrono::duration<double>(now - t).count();
+        t = now;
+        return s;
+    }
+};
+
 struct TraceEvent {
     std::string stage;
     std::uint32_t block = 0;

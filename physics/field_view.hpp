@@ -37,8 +37,11 @@ struct Access {
 class AccessLog {
 public:
     enum Kind { own_read, halo_read, write, kinds };
+    // Loads first: after the first block every call only reads, so the
+    // blocks on other threads do not keep taking the cache line from each other.
     void note(Kind k, Field f) {
-        seen_[k][static_cast<std::size_t>(f)].store(true, std::memory_order_relaxed);
+        auto& flag = seen_[k][static_cast<std::size_t>(f)];
+        if (!flag.load(std::memory_order_relaxed)) flag.store(true, std::memory_order_relaxed);
     }
     FieldSet seen(Kind k) const {
         FieldSet s;

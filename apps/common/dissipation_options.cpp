@@ -1,5 +1,6 @@
 #include "apps/common/dissipation_options.hpp"
 
+#include "apps/common/app_main.hpp"
 #include "apps/common/checks.hpp"
 
 namespace apps {
@@ -22,6 +23,14 @@ void add_dissipation_options(CLI::App& app, DissipationOptions& opt) {
 
 void check_dissipation(const CLI::App& app, bool mhd) {
     if (!mhd) refuse_if_set(app, "--eta", "without a magnetic field (the run is not magnetised)");
+}
+
+std::string dissipation_title(const DissipationOptions& opt) {
+    std::string t;
+    for (const auto& [name, value] :
+         {std::pair{"nu", opt.nu}, {"zeta", opt.zeta}, {"eta", opt.eta}})
+        if (value > 0) t += std::string(", ") + name + " " + title_number(value);
+    return t;
 }
 
 } // namespace apps

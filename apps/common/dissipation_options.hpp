@@ -13,6 +13,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace apps {
 
 struct DissipationOptions {
@@ -24,6 +26,8 @@ struct DissipationOptions {
 void add_dissipation_options(CLI::App& app, DissipationOptions& opt);
 // Refuses --eta on a run without a magnetic field.
 void check_dissipation(const CLI::App& app, bool mhd);
+// ", nu 0.001, eta 0.001" for a plot title; empty when no term is on.
+std::string dissipation_title(const DissipationOptions& opt);
 
 template <int Dim>
 void apply_dissipation(engine::Scene<Dim>& scene, const DissipationOptions& opt) {

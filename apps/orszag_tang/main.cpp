@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
                 if (!opt.no_plot)
                     apps::plot({"plot_orszag_tang.py", "--dir", opt.out, "--title",
                                 "Orszag-Tang, " + std::to_string(opt.n) + "^2, " +
-                                    mopt.resistivity_switch});
+                                    mopt.resistivity_switch + apps::dissipation_title(dopt)});
             },
             [&](const auto& s, nlohmann::json& entry) {
                 const auto& g = s.diagnostics();

@@ -197,6 +197,7 @@ int main(int argc, char** argv) {
                     }
                     title += ", " + mopt.resistivity_switch;
                 }
+                title += apps::dissipation_title(dopt);
                 const auto& steady = diag["mach_rms_mean_after_2T"];
                 const std::string steady_text = steady.is_null()
                                                     ? "none: the run ended before 2 T"

@@ -3,12 +3,12 @@
 // with the semantics of engine::NeighbourSearch (b is a's neighbour if either
 // search sphere holds the other), so its lists can be checked against them.
 #include "support/reference_neighbours.hpp"
+#include "engine/timers.hpp"
 
 #include <nanoflann.hpp>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -19,17 +19,6 @@ namespace {
 
 using engine::NeighbourLists;
 using engine::resize_for_overwrite;
-
-// Seconds since the last call (or construction): one phase of a search.
-struct Lap {
-    std::chrono::steady_clock::time_point t = std::chrono::steady_clock::now();
-    double operator()() {
-        const auto now = std::chrono::steady_clock::now();
-        const double s = std::chrono::duration<double>(now - t).count();
-        t = now;
-        return s;
-    }
-};
 
 template <int Dim>
 struct SoaCloud {
@@ -143,7 +132,7 @@ template <int Dim>
 engine::NeighbourLists
 kdtree_neighbours(const engine::Box<Dim>& box, const std::array<const double*, Dim>& x,
                   const double* radius, std::size_t n, engine::SearchProfile* profile) {
-    Lap lap;
+    engine::Lap lap;
     engine::SearchProfile times;
     engine::check_box(box, radius, n);
     SoaCloud<Dim> cloud{x, n};
