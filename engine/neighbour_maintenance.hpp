@@ -20,6 +20,8 @@
 #include "physics/periodic.hpp"
 
 #include <array>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 namespace engine {
@@ -30,6 +32,14 @@ struct RebuildProfile {
     double sort = 0, permute = 0, search = 0, halos = 0;
     SearchProfile search_phases; // tree and query inside `search`
     double total() const { return sort + permute + search + halos; }
+};
+
+// A view of the interaction lists (NeighbourMaintenance::interactions()).
+struct InteractionLists {
+    const std::uint64_t* offset;
+    const std::uint32_t* index;
+    const std::uint32_t* count;
+    std::span<const std::uint32_t> of(std::size_t i) const { return {index + offset[i], count[i]}; }
 };
 
 template <int Dim>
@@ -63,6 +73,11 @@ public:
     // (empty after a rebuild until then).
     const std::uint32_t* interaction_index() const { return interaction_index_.data(); }
     const std::uint32_t* interaction_count() const { return interaction_count_.data(); }
+    // The same as lists: the kernel neighbours, symmetric (b in a's list
+    // exactly when a is in b's).
+    InteractionLists interactions() const {
+        return {lists_.offset.data(), interaction_index_.data(), interaction_count_.data()};
+    }
     const RebuildProfile& last_profile() const { return profile_; }
     const BlockHalos& halos() const { return halos_; }
     const double* search_radius() const { return search_radius_.data(); }

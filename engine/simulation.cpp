@@ -173,6 +173,16 @@ void Simulation<Dim>::run_graph() {
     }
     diagnostics_ = reducer_.combine(p_.size());
     dt_next_ = plan_.min_dt();
+    update_bins();
+}
+
+template <int Dim>
+void Simulation<Dim>::update_bins() {
+    if (!track_bins_) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    bins_ = engine::timestep_bins(plan_.particle_dt(), neighbours_.interactions(),
+                                  {neighbours_.block_size(), &neighbours_.halos()});
+    timers_.add_phase("timestep bins", seconds_since(t0));
 }
 
 template <int Dim>
@@ -214,6 +224,12 @@ double Simulation<Dim>::step(double dt_max) {
         throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
                              " in stage 'drift' at step " + std::to_string(steps_) +
                              ": particle id " + std::to_string(p_.ids()[bad.particle]));
+    if (track_bins_ && !bins_.level.empty()) { // the bins this step's particles were in
+        const auto n = static_cast<double>(p_.size());
+        stats_.global_updates += n;
+        const double steps = std::isfinite(bins_.dt_min) ? dt_ / bins_.dt_min : 1.0;
+        stats_.individual_updates += n * bins_.update_fraction() * steps;
+    }
     timers_.record_phase_event("drift", steps_, t0);
     timers_.add_phase("drift", seconds_since(t0));
     if (!neighbours_.valid(p_)) rebuild_neighbours();

@@ -26,6 +26,7 @@
 #include "engine/step_graph.hpp"
 #include "engine/step_plan.hpp"
 #include "engine/timers.hpp"
+#include "engine/timestep_bins.hpp"
 
 #include <memory>
 #include <string>
@@ -41,6 +42,9 @@ struct StepStats {
     std::size_t bisections = 0;          // h solves where Newton-Raphson gave way to bisection
     // Wall seconds of the rebuild phases, summed over rebuilds.
     double sort = 0, permute = 0, tree = 0, query = 0, halos = 0, graph = 0;
+    // With the timestep bins tracked: particle updates the steps took (N per
+    // step) and what individual steps in those bins would have taken.
+    double global_updates = 0, individual_updates = 0;
 };
 
 template <int Dim>
@@ -91,6 +95,11 @@ public:
     const StepStats& stats() const { return stats_; }
 
     void set_schedule(Schedule s) { schedule_ = s; }
+    // Computes the timestep bins after every graph run and counts the
+    // updates individual steps would take (StepStats); off by default.
+    void track_timestep_bins(bool on) { track_bins_ = on; }
+    // The bins of the next step (empty unless tracked).
+    const TimestepBins& timestep_bins() const { return bins_; }
     // Keeps every node run of every step for a Chrome trace (memory grows).
     void enable_trace(bool on) { timers_.keep_events = on; }
 
@@ -99,6 +108,7 @@ private:
     void refresh_columns();
     void rebuild_neighbours();
     void run_graph();
+    void update_bins();
     std::string outgrowing() const; // names the particle whose h outgrew its list
 
     Scene<Dim> scene_;
@@ -114,6 +124,8 @@ private:
     StepGraph graph_;
     BlockHalos graph_halos_; // the halos graph_ was built from
     Schedule schedule_ = Schedule::graph;
+    bool track_bins_ = false;
+    TimestepBins bins_;
     double dt_ = 0, dt_next_ = 0, time_ = 0;
     std::size_t steps_ = 0;
     StepStats stats_;

@@ -54,6 +54,7 @@ void StepPlan<Dim>::set_blocks(std::size_t blocks, std::size_t block_size, std::
     all_.resize(n);
     std::iota(all_.begin(), all_.end(), 0u);
     block_dt_.assign(blocks, 0);
+    particle_dt_.assign(n, 0);
     block_h_limited_.assign(blocks, 0);
     block_bisections_.assign(blocks, 0);
     block_unconverged_.assign(blocks, -1);
@@ -265,10 +266,16 @@ void StepPlan<Dim>::add_integrate_stage(std::vector<Stage>& st) {
         for (const auto& [run, v] : hooks)
             run(ctx, v);
         s_.integrator.close(s_.particles, s_.dt, ctx.active);
-        double dt = std::numeric_limits<double>::infinity();
+        constexpr double unlimited = std::numeric_limits<double>::infinity();
+        double* dt = particle_dt_.data();
+        for (const std::uint32_t i : ctx.active)
+            dt[i] = unlimited;
         for (const auto& [l, v] : limits)
-            dt = std::min(dt, l->min_dt(ctx, v));
-        block_dt_[b] = dt;
+            l->lower(ctx, v, dt);
+        double block_min = unlimited;
+        for (const std::uint32_t i : ctx.active)
+            block_min = std::min(block_min, dt[i]);
+        block_dt_[b] = block_min;
     }));
 }
 

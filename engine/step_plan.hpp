@@ -19,6 +19,7 @@
 #include "physics/kernels.hpp"
 
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,8 @@ public:
     // carries the bad value, the step and the time.
     void check_errors(std::size_t step, double time) const;
     double min_dt() const;
+    // Each particle's largest allowed step after the last graph run (store order).
+    std::span<const double> particle_dt() const { return particle_dt_; }
     bool h_limited() const;
     std::size_t density_evaluations() const;
     // Solves of the last run that fell back to bisection, and the first
@@ -123,6 +126,7 @@ private:
     // Per stage, per block: the first non-finite output (particle, field).
     std::vector<std::vector<std::pair<long, Field>>> failure_;
     std::vector<double> block_dt_;
+    std::vector<double> particle_dt_; // written per particle by the integrate stage
     std::vector<char> block_h_limited_;
     std::vector<std::size_t> block_evals_;
     std::vector<std::size_t> block_bisections_;

@@ -188,12 +188,15 @@ struct Output {
     Field times = Field::count; // count: none
 };
 
-// The largest timestep the block's particles allow.
+// A timestep condition: lower(ctx, view, dt) lowers dt[i] to the largest
+// step the condition allows particle i, for each active i of the block (dt
+// is indexed like the particle store and starts at infinity). Per particle,
+// not per block: the timestep bins (engine/timestep_bins.hpp) need each one's.
 template <int Dim>
 struct TimestepLimit {
     std::string name;
     Access access;
-    std::function<double(const BlockContext<Dim>&, const FieldView&)> min_dt;
+    std::function<void(const BlockContext<Dim>&, const FieldView&, double* dt)> lower;
 };
 
 // A neighbour walk of its own, for work that must see every neighbour's result

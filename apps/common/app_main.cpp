@@ -110,24 +110,11 @@ std::vector<std::string> given_flags(const std::vector<std::string>& args) {
 
 // What a restart may change: how the run is driven and recorded, never its physics.
 bool is_run_control(const std::string& flag) {
-    static const std::vector<std::string> allowed{"--restart",
-                                                  "--out",
-                                                  "--threads",
-                                                  "--t-end",
-                                                  "--dt-out",
-                                                  "--quiet",
-                                                  "--no-plot",
-                                                  "--no-snapshots",
-                                                  "--trace",
-                                                  "--graph-json",
-                                                  "--schedule",
-                                                  "--max-steps",
-                                                  "--checkpoint-every",
-                                                  "--checkpoint-dt",
-                                                  "--overwrite",
-                                                  "--max-snapshots",
-                                                  "--divb-limit",
-                                                  "--help"};
+    static const std::vector<std::string> allowed{
+        "--restart",       "--out",        "--threads",          "--t-end",         "--dt-out",
+        "--quiet",         "--no-plot",    "--no-snapshots",     "--trace",         "--graph-json",
+        "--schedule",      "--max-steps",  "--checkpoint-every", "--checkpoint-dt", "--overwrite",
+        "--max-snapshots", "--divb-limit", "--timestep-bins",    "--help"};
     return std::find(allowed.begin(), allowed.end(), flag) != allowed.end();
 }
 

@@ -85,6 +85,31 @@ nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int
             {"us_per_particle_step", wall * per}};
 }
 
+// The last step's bins and the updates individual steps would have taken.
+template <int Dim>
+nlohmann::json timestep_bins_summary(const engine::Simulation<Dim>& sim, bool print) {
+    const auto& bins = sim.timestep_bins();
+    const auto& st = sim.stats();
+    const double ratio =
+        st.individual_updates > 0 ? st.global_updates / st.individual_updates : 1.0;
+    const auto histogram = bins.histogram();
+    if (print && !histogram.empty()) {
+        std::cout << "timestep bins: individual steps would take " << std::setprecision(3) << ratio
+                  << "x fewer particle updates than these global ones (estimated);\n"
+                  << "  particles per bin at the end, dt = " << std::setprecision(3) << bins.dt_min
+                  << " x 2^bin:";
+        for (std::size_t L = 0; L < histogram.size(); ++L)
+            std::cout << " " << L << ":" << histogram[L];
+        std::cout << "\n";
+    }
+    return {{"dt_min", bins.dt_min},
+            {"limiter_gap", engine::TimestepBins::limiter_gap},
+            {"histogram_last_step", histogram},
+            {"particle_updates_global", st.global_updates},
+            {"particle_updates_individual_estimate", st.individual_updates},
+            {"update_ratio_estimate", ratio}};
+}
+
 void write_trace(const std::string& path, const engine::StageTimers& timers) {
     nlohmann::json events = nlohmann::json::array();
     for (const auto& e : timers.events())
@@ -490,6 +515,7 @@ void Run<Dim>::write_summary(const engine::Simulation<Dim>& sim, nlohmann::json 
     summary["density_evaluations_per_particle_step"] =
         static_cast<double>(st.density_evaluations) /
         (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
+    if (opt_.timestep_bins) summary["timestep_bins"] = timestep_bins_summary(sim, true);
     summary["outputs"] = outputs_;
     nlohmann::json diag = nlohmann::json::object();
     try { // the app's profiles and plots: a failed write still leaves summary.json
@@ -527,6 +553,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
     prepare_folder(opt_, app_);
     sim.set_schedule(schedule_from(opt_));
     sim.enable_trace(!opt_.trace.empty());
+    sim.track_timestep_bins(opt_.timestep_bins); // what individual steps would save
     nlohmann::json summary = {{"app", app_},
                               {"particles", sim.particles().size()},
                               {"dimension", Dim},

@@ -90,6 +90,10 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
     app.add_flag("--quiet", opt.quiet, "no progress line");
     app.add_flag("--no-plot", opt.no_plot, "skip the PNG plots");
     app.add_flag("--no-snapshots", opt.no_snapshots, "write no HDF5 snapshots");
+    app.add_flag("--timestep-bins", opt.timestep_bins,
+                 "sort the particles into power-of-two timestep bins after every step and report "
+                 "how many fewer particle updates individual timesteps would take (the run "
+                 "still steps globally; costs 1 to 10 % of a step, shown in the timing table)");
     app.add_option("--body-force", opt.body_force,
                    "a constant external acceleration g: three numbers gx gy gz")
         ->expected(3)
@@ -100,7 +104,8 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
                    "folder that holds it unless --out says otherwise; its configuration is used, "
                    "and only run controls may change: --out, --threads, --schedule, --t-end, "
                    "--dt-out, --max-snapshots, --max-steps, --checkpoint-every, --checkpoint-dt, "
-                   "--divb-limit, --quiet, --no-plot, --no-snapshots, --trace, --graph-json. The "
+                   "--divb-limit, --quiet, --no-plot, --no-snapshots, --timestep-bins, --trace, "
+                   "--graph-json. The "
                    "steps are bitwise those of the run never stopped, whatever --threads and "
                    "--schedule, unless --dt-out or --t-end changes: steps end on output times, so "
                    "other output times change the steps after the restart");

@@ -72,20 +72,19 @@ Effect<Dim> hydro_core(TimestepFactors factors) {
     e.timestep_limits.push_back(
         {"courant and force",
          {{F::smoothing_length, F::vsig_max, F::acceleration}, {}, {}},
-         [factors](const BlockContext<Dim>& ctx, const FieldView& v) {
+         [factors](const BlockContext<Dim>& ctx, const FieldView& v, double* dt) {
              const double* h = v.own(F::smoothing_length);
              const double* vsig = v.own(F::vsig_max);
              const auto acc = v.own3(F::acceleration);
-             double dt = std::numeric_limits<double>::infinity();
              for (const std::uint32_t i : ctx.active) {
                  double a2 = 0;
                  for (const double* a : acc)
                      if (a) a2 += a[i] * a[i];
-                 if (vsig[i] > 0) dt = std::fmin(dt, factors.courant * h[i] / vsig[i]);
+                 if (vsig[i] > 0) dt[i] = std::fmin(dt[i], factors.courant * h[i] / vsig[i]);
                  if (a2 > 0)
-                     dt = std::fmin(dt, factors.force_factor * std::sqrt(h[i] / std::sqrt(a2)));
+                     dt[i] =
+                         std::fmin(dt[i], factors.force_factor * std::sqrt(h[i] / std::sqrt(a2)));
              }
-             return dt;
          }});
     return e;
 }

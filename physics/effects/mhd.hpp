@@ -303,13 +303,11 @@ Effect<Dim> divergence_cleaning(double sigma, double clean_factor, double couran
     e.evolved = {{F::psi_ch, F::psi_ch_half, F::psi_ch_pred, F::dpsi_dt}};
     e.timestep_limits.push_back(
         {"cleaning", speed,
-         [courant, cleaning_speed](const BlockContext<Dim>& ctx, const FieldView& v) {
+         [courant, cleaning_speed](const BlockContext<Dim>& ctx, const FieldView& v, double* dt) {
              const double* h = v.own(F::smoothing_length);
              const auto ch = cleaning_speed(v);
-             double dt = std::numeric_limits<double>::infinity();
              for (const std::uint32_t i : ctx.active)
-                 if (ch(i) > 0) dt = std::fmin(dt, courant * h[i] / ch(i));
-             return dt;
+                 if (ch(i) > 0) dt[i] = std::fmin(dt[i], courant * h[i] / ch(i));
          }});
     e.diagnostics.push_back({"psi_energy",
                              Reduce::sum,

@@ -26,18 +26,16 @@ struct ExplicitResistivity {
 };
 
 namespace detail {
-// dt < factor h^2 / D over the block's active particles.
+// dt < factor h^2 / D for each active particle.
 template <int Dim>
 TimestepLimit<Dim> diffusion_limit(std::string name, double diffusivity, double factor) {
     return {std::move(name),
             {{Field::smoothing_length}, {}, {}},
-            [diffusivity, factor](const BlockContext<Dim>& ctx, const FieldView& v) {
+            [diffusivity, factor](const BlockContext<Dim>& ctx, const FieldView& v, double* dt) {
+                if (!(diffusivity > 0)) return;
                 const double* h = v.own(Field::smoothing_length);
-                double h_min = std::numeric_limits<double>::infinity();
                 for (const std::uint32_t i : ctx.active)
-                    h_min = std::fmin(h_min, h[i]);
-                return diffusivity > 0 ? factor * h_min * h_min / diffusivity
-                                       : std::numeric_limits<double>::infinity();
+                    dt[i] = std::fmin(dt[i], factor * h[i] * h[i] / diffusivity);
             }};
 }
 

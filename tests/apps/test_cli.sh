@@ -90,6 +90,23 @@ assert sum(e["name"] == "neighbours" for e in ev) == s["neighbour_rebuilds"]
 rows = open(f"{d}/energy.csv").read().splitlines()
 assert rows[0].startswith("time,step,kinetic,thermal,total"), rows[0]
 assert len(rows) > 3
+assert "timestep_bins" not in s, "the bins are reported only with --timestep-bins"
+PY
+
+# --timestep-bins: the bins at the end hold every particle, individual steps
+# would take no more updates than global ones, and the cost is in the table.
+"$app" --n 160 --t-end 0.05 --out "$work/bins" --timestep-bins --no-plot --quiet --no-snapshots \
+  > "$work/bins.log" 2>&1 || fail "--timestep-bins run failed: $(cat "$work/bins.log")"
+grep -q "^timestep bins: individual steps would take" "$work/bins.log" \
+  || fail "--timestep-bins printed no estimate: $(cat "$work/bins.log")"
+/usr/bin/python3 - "$work/bins/summary.json" <<'PY' || fail "--timestep-bins summary is wrong"
+import json, sys
+s = json.load(open(sys.argv[1]))
+b = s["timestep_bins"]
+assert sum(b["histogram_last_step"]) == s["particles"], b
+assert b["update_ratio_estimate"] >= 1.0, b
+assert b["particle_updates_global"] == s["particles"] * s["steps"], (b, s["steps"])
+assert "timestep bins" in {st["stage"] for st in s["timing"]["stages"]}
 PY
 
 # A --trace file that cannot be written is refused at start, before any step.

@@ -109,6 +109,42 @@ TEST(StabilitySuite, SedovBlastFollowsTheSimilaritySolution) {
     EXPECT_LT(f24.density_l1, f16.density_l1);
 }
 
+// The blast is the case individual timesteps exist for: the shocked gas needs
+// steps hundreds of times shorter than the cold gas ahead of it (v_sig 2.6
+// against c_s 4e-3 at t = 0.05). At t = 0.05 the shock holds 17.5 % of the
+// volume, so with every particle outside it at least two levels (a factor 4)
+// above, individual steps would take at least 1 / (0.175 + 0.825 / 4) = 2.6x
+// fewer updates, and we ask for 2x over the run (the shock is smaller
+// earlier). At every step the limiter holds over every neighbour pair.
+TEST(StabilitySuite, SedovBlastTimestepBinsSpanTheShockAndHoldTheLimiter) {
+    apps::sedov::SedovConfig cfg;
+    cfg.n = 16;
+    engine::Simulation<3> sim(sedov_scene(), apps::sedov::make_blast(cfg, 1.2));
+    sim.track_timestep_bins(true);
+    sim.initialise();
+    std::size_t worst_violations = 0;
+    while (sim.time() < 0.05 - 1e-12) {
+        sim.step(0.05 - sim.time());
+        const auto& bins = sim.timestep_bins();
+        const auto lists = sim.neighbour_maintenance().interactions();
+        // Skipping the particles no neighbour can lower changes nothing.
+        ASSERT_EQ(engine::timestep_bins(sim.plan().particle_dt(), lists).level, bins.level);
+        for (std::size_t i = 0; i < bins.level.size(); ++i)
+            for (const std::uint32_t j : lists.of(i))
+                if (bins.level[i] > bins.level[j] + engine::TimestepBins::limiter_gap)
+                    ++worst_violations;
+    }
+    const auto histogram = sim.timestep_bins().histogram();
+    const double ratio = sim.stats().global_updates / sim.stats().individual_updates;
+    std::printf("sedov 16^3 bins at t = 0.05:");
+    for (std::size_t L = 0; L < histogram.size(); ++L)
+        std::printf(" %zu:%zu", L, histogram[L]);
+    std::printf("; %zu steps, updates global / individual %.3f\n", sim.steps(), ratio);
+    EXPECT_EQ(worst_violations, 0u);
+    EXPECT_GE(histogram.size(), 3u);
+    EXPECT_GT(ratio, 2.0);
+}
+
 // The weak-field variant: beta = 1e10 (B ~ 4e-8) must not change the blast,
 // and the tp13 switch and cleaning must keep the div B error small.
 TEST(StabilitySuite, SedovBlastInAWeakFieldStaysCleanAndUnchanged) {
