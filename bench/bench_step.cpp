@@ -103,6 +103,8 @@ struct Result {
     // phases outside the graph (drift, neighbour rebuild).
     double graph_wall, outside_graph;
     engine::WorkSpan per_step;
+    // The graph runs replayed on kReplayWorkers simulated threads, per step.
+    std::vector<engine::ReplayedSpan> replay_per_step;
     // Wall us per particle per rebuild of each rebuild phase (sort, permute,
     // tree, query, halos, graph), over the timed steps' rebuilds.
     std::array<double, 6> rebuild_phases;
@@ -110,6 +112,10 @@ struct Result {
     double bound_graph() const { return per_step.work / per_step.graph_span; }
     double bound_barrier() const { return per_step.work / per_step.barrier_span; }
 };
+
+// Thread counts the schedule is replayed on (engine/critical_path.hpp): what
+// the node durations measured here would give on a larger machine.
+const std::vector<int> kReplayWorkers = {1, 2, 4, 8, 16, 32, 64};
 
 constexpr std::array<const char*, 6> kRebuildPhases = {"sort",  "permute", "tree",
                                                        "query", "halos",   "graph"};
@@ -141,6 +147,11 @@ void time_steps(engine::Simulation<3>& sim, int steps, Result& r) {
     r.outside_graph = (after.total_phase_wall() - before.total_phase_wall()) / steps;
     const engine::WorkSpan ws = after.work_span() - before.work_span();
     r.per_step = {ws.work / steps, ws.graph_span / steps, ws.barrier_span / steps};
+    r.replay_per_step.clear();
+    for (std::size_t k = 0; k < after.replayed().size(); ++k)
+        r.replay_per_step.push_back(
+            {(after.replayed()[k].graph - before.replayed()[k].graph) / steps,
+             (after.replayed()[k].barrier - before.replayed()[k].barrier) / steps});
     const engine::StepStats& st = sim.stats();
     const double rebuilds = static_cast<double>(st.rebuilds - rebuilds0);
     const double per_rebuild = rebuilds > 0 ? 1e6 / (n * rebuilds) : 0.0;
@@ -167,6 +178,7 @@ Result measure(const Run& run, int steps) {
             box_scene(mhd, layers, run.block_size),
             stirred_lattice({run.n, run.n, run.n * layers}, mhd ? 10.0 : 0.1, mhd ? 1.0 : 0.0));
         sim.set_schedule(run.schedule);
+        sim.replay_schedule_on(kReplayWorkers);
         sim.initialise();
         time_steps(sim, steps, r);
         const auto& g = sim.graph();
@@ -244,6 +256,8 @@ std::string csv_text(const std::vector<Result>& results, const std::vector<std::
         << ",bound_graph,bound_barrier";
     for (const char* name : kRebuildPhases)
         out << ",rebuild_" << name;
+    for (const int p : kReplayWorkers)
+        out << ",replay_graph_" << p << "_s,replay_barrier_" << p << "_s";
     out << "\n";
     for (const auto& r : results) {
         out << r.run.case_name << "," << r.run.n << "," << r.threads_seen << "," << r.schedule()
@@ -256,6 +270,8 @@ std::string csv_text(const std::vector<Result>& results, const std::vector<std::
             << r.per_step.barrier_span << "," << r.bound_graph() << "," << r.bound_barrier();
         for (double v : r.rebuild_phases)
             out << "," << v;
+        for (const auto& rp : r.replay_per_step)
+            out << "," << rp.graph << "," << rp.barrier;
         out << "\n";
     }
     return out.str();
@@ -309,6 +325,36 @@ void print_span_table(const std::vector<Result>& results) {
                 "thread-seconds\n in graph nodes; span: critical path in graph mode, stages' "
                 "longest nodes summed in\n barrier mode; bound: work / span, the graph part's "
                 "speedup at infinite threads)\n");
+}
+
+// The replayed schedule: the check (measured graph wall against the replay
+// on the run's own thread count, from its own node durations) and the
+// speedup the durations would give on P threads, replay(1) / replay(P).
+void print_replay_table(const std::vector<Result>& results) {
+    std::printf("\n%-5s %-4s %-3s %-8s %9s", "case", "n", "thr", "schedule", "wall/rep");
+    for (const int p : kReplayWorkers)
+        if (p > 1) std::printf(" %6s%-3d", "S_g/b ", p);
+    std::printf("\n");
+    for (const auto& r : results) {
+        const auto own = std::find(kReplayWorkers.begin(), kReplayWorkers.end(), r.threads_seen);
+        const std::size_t k = static_cast<std::size_t>(own - kReplayWorkers.begin());
+        const auto& rep = r.replay_per_step;
+        if (rep.empty()) continue;
+        const double mode_replay = own == kReplayWorkers.end()                 ? 0.0
+                                   : r.run.schedule == engine::Schedule::graph ? rep[k].graph
+                                                                               : rep[k].barrier;
+        std::printf("%-5s %-4d %-3d %-8s %9.3f", r.run.case_name.c_str(), r.run.n, r.threads_seen,
+                    r.schedule(), mode_replay > 0 ? r.graph_wall / mode_replay : 0.0);
+        for (std::size_t q = 1; q < rep.size(); ++q)
+            std::printf(" %4.1f/%4.1f", rep[0].graph / rep[q].graph,
+                        rep[0].barrier / rep[q].barrier);
+        std::printf("\n");
+    }
+    std::printf("(wall/rep: the graph's measured wall per step over its replay on the run's own "
+                "threads\n and schedule, from the same node durations: what scheduling and "
+                "waiting cost beyond\n the nodes; S_g/b P: speedup of the graph part on P "
+                "threads replayed, graph / barrier\n schedule, if the nodes kept the durations "
+                "measured in this run)\n");
 }
 
 } // namespace
@@ -378,6 +424,7 @@ int main(int argc, char** argv) {
     print_stage_table(results, columns);
     print_rebuild_table(results);
     print_span_table(results);
+    print_replay_table(results);
     io::write_text_atomic(csv, csv_text(results, columns));
     std::printf("wrote %s\n", csv.c_str());
     return 0;

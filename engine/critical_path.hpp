@@ -41,4 +41,23 @@ struct WorkSpan {
 WorkSpan work_and_span(const std::vector<std::vector<double>>& seconds,
                        const std::vector<NodeEdge>& edges);
 
+// One graph run replayed on `workers` simulated threads: the makespan of
+// greedy list scheduling with the measured node durations, where a free
+// worker always takes the ready node first in (stage, block) order.
+//   graph    a node is ready once its predecessors (edges) have finished;
+//   barrier  once every node of the stages before it has (parallel_for per stage).
+// Greedy schedules obey Graham's bound, max(work / P, span) <= T_P <=
+// work / P + span, so the replay says what P threads would give if the
+// nodes kept their durations (no contention, no scheduling overhead).
+struct ReplayedSpan {
+    double graph = 0, barrier = 0; // seconds
+    ReplayedSpan& operator+=(const ReplayedSpan& o) {
+        graph += o.graph;
+        barrier += o.barrier;
+        return *this;
+    }
+};
+ReplayedSpan replay(const std::vector<std::vector<double>>& seconds,
+                    const std::vector<NodeEdge>& edges, int workers);
+
 } // namespace engine

@@ -102,6 +102,8 @@ public:
     const TimestepBins& timestep_bins() const { return bins_; }
     // Keeps every node run of every step for a Chrome trace (memory grows).
     void enable_trace(bool on) { timers_.keep_events = on; }
+    // Replays every graph run on these simulated thread counts (StageTimers::replayed).
+    void replay_schedule_on(std::vector<int> workers) { timers_.replay_on(std::move(workers)); }
 
 private:
     void allocate();

@@ -121,14 +121,22 @@ void StepGraph::run(Schedule schedule) {
         });
 }
 
-WorkSpan StepGraph::work_and_span() const {
+std::vector<std::vector<double>> StepGraph::node_seconds() const {
     std::vector<std::vector<double>> seconds(stages_.size(), std::vector<double>(blocks_, 0.0));
     for (std::size_t s = 0; s < stages_.size(); ++s)
         for (std::size_t b = 0; b < nodes_of(s); ++b)
             if (stages_[s].global || active_[b])
                 seconds[s][b] =
                     static_cast<double>(runs_[s][b].end_ns - runs_[s][b].start_ns) * 1e-9;
-    return engine::work_and_span(seconds, edges_);
+    return seconds;
+}
+
+WorkSpan StepGraph::work_and_span() const {
+    return engine::work_and_span(node_seconds(), edges_);
+}
+
+ReplayedSpan StepGraph::replay(int workers) const {
+    return engine::replay(node_seconds(), edges_, workers);
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> StepGraph::predecessors(std::size_t stage,

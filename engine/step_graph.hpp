@@ -92,6 +92,8 @@ public:
     // The last run's work and its spans in graph and in barrier mode (see
     // engine/critical_path.hpp), from its node timings; inactive blocks count 0.
     WorkSpan work_and_span() const;
+    // The last run replayed on `workers` simulated threads (engine/critical_path.hpp).
+    ReplayedSpan replay(int workers) const;
     // Stage and block of every node that `stage`'s node `block` waits for, directly or not.
     std::vector<std::pair<std::size_t, std::size_t>> predecessors(std::size_t stage,
                                                                   std::size_t block) const;
@@ -104,6 +106,8 @@ public:
     std::vector<char>& active() { return active_; }
 
 private:
+    // Each node's duration in the last run (0 for one that did not run).
+    std::vector<std::vector<double>> node_seconds() const;
     void run_node(std::size_t stage, std::size_t block);
     std::size_t nodes_of(std::size_t stage) const;
     void derive_edges(const BlockHalos& halos);

@@ -90,6 +90,8 @@ void StageTimers::record_graph_run(const StepGraph& graph, std::uint64_t step) {
         add(graph.stages()[s].name, busy);
     }
     add_work_span(graph.work_and_span());
+    for (std::size_t k = 0; k < replay_workers_.size(); ++k)
+        replayed_[k] += graph.replay(replay_workers_[k]);
 }
 
 } // namespace engine

@@ -72,6 +72,15 @@ public:
     double wall() const { return wall_; } // graph runs only
     // Summed over graph runs: work / span is the graph's speedup bound.
     const WorkSpan& work_span() const { return work_span_; }
+    // Replays every graph run on each of these simulated worker counts
+    // (engine/critical_path.hpp); empty, the default: none (it costs time).
+    void replay_on(std::vector<int> workers) {
+        replay_workers_ = std::move(workers);
+        replayed_.assign(replay_workers_.size(), {});
+    }
+    const std::vector<int>& replay_workers() const { return replay_workers_; }
+    // Summed over graph runs, one per replay_workers() entry.
+    const std::vector<ReplayedSpan>& replayed() const { return replayed_; }
     const std::vector<TraceEvent>& events() const { return events_; }
 
     bool keep_events = false;
@@ -83,6 +92,8 @@ private:
     std::map<std::string, double> busy_, phase_wall_;
     double wall_ = 0;
     WorkSpan work_span_;
+    std::vector<int> replay_workers_;
+    std::vector<ReplayedSpan> replayed_;
     std::int64_t origin_ns_ = 0;
     std::vector<TraceEvent> events_;
 };

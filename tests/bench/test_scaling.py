@@ -40,16 +40,27 @@ def main():
                  f"work {work}, graph span {g}, barrier span {b}")
         if r["threads"] == "1" and abs(float(r["speedup"]) - 1) > 1e-12:
             fail("speedup at 1 thread is not 1")
+        # The replayed schedules are greedy: Graham's bound, per schedule and P.
+        for p in (1, 2, 4, 8, 16, 32, 64):
+            for sched, span in (("graph", g), ("barrier", b)):
+                t = float(r[f"replay_{sched}_{p}_s"])
+                slack = 1e-9 * work
+                if not max(work / p, span) - slack <= t <= work / p + span + slack:
+                    fail(f"replay_{sched}_{p}_s = {t} outside Graham's bound "
+                         f"[{max(work / p, span)}, {work / p + span}] in {r['case']} "
+                         f"{r['threads']} {r['schedule']}")
     weak = {r["threads"]: int(r["particles"]) for r in rows if r["mode"] == "weak"}
     if weak.get("2") != 2 * weak.get("1", 0):
         fail(f"weak scaling does not double the particles with the threads: {weak}")
     for folder in (out, report):
-        for name in ("scaling.md", "scaling_strong.png", "scaling_weak.png"):
+        for name in ("scaling.md", "scaling_strong.png", "scaling_weak.png",
+                     "scaling_replay.png"):
             path = os.path.join(folder, name)
             if not os.path.getsize(path) > 0:
                 fail(f"{path} is empty")
     md = open(os.path.join(report, "scaling.md")).read()
     for heading in ("## Strong scaling", "## What the graph buys", "## Weak scaling",
+                    "## Beyond this machine: the schedule replayed", "| P = 64 graph / barrier",
                     "work/span graph", "barrier / graph", "Machine:"):
         if heading not in md:
             fail(f"scaling.md lacks '{heading}'")

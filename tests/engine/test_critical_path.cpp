@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace {
 
@@ -157,6 +158,68 @@ TEST(CriticalPath, SimulationSumsEveryGraphRunsWorkAndSpans) {
     EXPECT_GT(ws.graph_span, 0);
     EXPECT_LE(ws.graph_span, ws.barrier_span);
     EXPECT_LT(ws.barrier_span, ws.work);
+}
+
+// The replayed schedule: worked by hand on small graphs, then Graham's bound
+// max(work / P, span) <= T_P <= work / P + span on a real run's nodes.
+TEST(ScheduleReplay, HandWorkedGraphsGiveTheirMakespans) {
+    // The crossed stages above: one worker runs everything (8); two run the
+    // chains side by side in graph mode (4), and in barrier mode each stage
+    // takes its longest node (3 + 3).
+    const std::vector<std::vector<double>> crossed = {{1, 3}, {3, 1}};
+    const std::vector<NodeEdge> own = {{0, 0, 1, 0}, {0, 1, 1, 1}};
+    EXPECT_DOUBLE_EQ(engine::replay(crossed, own, 1).graph, 8);
+    EXPECT_DOUBLE_EQ(engine::replay(crossed, own, 1).barrier, 8);
+    EXPECT_DOUBLE_EQ(engine::replay(crossed, own, 2).graph, 4);
+    EXPECT_DOUBLE_EQ(engine::replay(crossed, own, 2).barrier, 6);
+    // Five independent unit nodes on two workers: 3 rounds; on eight: 1.
+    const std::vector<std::vector<double>> flat = {{1, 1, 1, 1, 1}};
+    EXPECT_DOUBLE_EQ(engine::replay(flat, {}, 2).graph, 3);
+    EXPECT_DOUBLE_EQ(engine::replay(flat, {}, 2).barrier, 3);
+    EXPECT_DOUBLE_EQ(engine::replay(flat, {}, 8).graph, 1);
+    // Stage order breaks ties: with one worker free at t = 0 and nodes of
+    // two unconnected stages ready, stage 0's goes first, so the long node
+    // (stage 1) starts after it: 1 + 4 = 5 on one worker, 4 on two.
+    const std::vector<std::vector<double>> two = {{1}, {4}};
+    EXPECT_DOUBLE_EQ(engine::replay(two, {}, 1).graph, 5);
+    EXPECT_DOUBLE_EQ(engine::replay(two, {}, 2).graph, 4);
+    EXPECT_DOUBLE_EQ(engine::replay(two, {}, 2).barrier, 5); // the barrier between them
+    EXPECT_THROW(engine::replay(two, {}, 0), std::invalid_argument);
+}
+
+TEST(ScheduleReplay, ARunsReplayLiesWithinGrahamsBound) {
+    engine::Scene<3> scene;
+    scene.box = testing_support::unit_box();
+    scene.eos = engine::Adiabatic{5.0 / 3.0};
+    scene.numerics.block_size = 64;
+    auto p = testing_support::cubic_lattice(10, 1.0, 1.2);
+    testing_support::perturb_velocities(p, 0.3, 42);
+    engine::Simulation<3> sim(scene, std::move(p));
+    const std::vector<int> workers{1, 2, 4, 16, 100000}; // the last: one per node
+    sim.replay_schedule_on(workers);
+    sim.initialise();
+    sim.step(1.0);
+    // One graph run at a time: the bound holds per run, and for the sums.
+    const auto ws = sim.timers().work_span();
+    const auto& replayed = sim.timers().replayed();
+    ASSERT_EQ(replayed.size(), workers.size());
+    // One worker runs the nodes back to back: the replay is the work.
+    EXPECT_NEAR(replayed[0].graph, ws.work, 1e-12 * ws.work);
+    EXPECT_NEAR(replayed[0].barrier, ws.work, 1e-12 * ws.work);
+    for (std::size_t k = 0; k < workers.size(); ++k) {
+        const double P = workers[k], slack = 1e-12 * ws.work;
+        for (const auto& [name, t, span] :
+             {std::tuple{"graph", replayed[k].graph, ws.graph_span},
+              std::tuple{"barrier", replayed[k].barrier, ws.barrier_span}}) {
+            EXPECT_GE(t, std::max(ws.work / P, span) - slack) << name << " P = " << P;
+            EXPECT_LE(t, ws.work / P + span + slack) << name << " P = " << P;
+        }
+    }
+    // With a worker for every node, nothing waits for a worker: each replay
+    // is its span.
+    const auto last = replayed.back();
+    EXPECT_NEAR(last.graph, ws.graph_span, 1e-12 * ws.work);
+    EXPECT_NEAR(last.barrier, ws.barrier_span, 1e-12 * ws.work);
 }
 
 TEST(Timers, ActiveThreadsIsTheArenasConcurrency) {
