@@ -46,7 +46,7 @@ target_link_libraries(spmhd_physics INTERFACE Eigen3::Eigen)
 
 # engine/: particle store, neighbours, step graph, timestepping, scene.
 add_library(spmhd_engine engine/neighbours.cpp engine/neighbour_maintenance.cpp engine/step_graph.cpp
-            engine/critical_path.cpp engine/edge_reduction.cpp engine/timers.cpp engine/timestep_bins.cpp engine/checks.cpp engine/integrator.cpp
+            engine/critical_path.cpp engine/edge_reduction.cpp engine/timers.cpp engine/timestep_bins.cpp engine/timestep_hierarchy.cpp engine/checks.cpp engine/integrator.cpp
             engine/diagnostics.cpp engine/scene_effects.cpp engine/step_plan.cpp engine/simulation.cpp engine/engine_state.cpp
             engine/audit.cpp engine/separation.cpp engine/force_walks/walks_1d.cpp
             engine/force_walks/walks_2d.cpp engine/force_walks/walks_3d.cpp)

@@ -248,6 +248,7 @@ std::vector<std::string> stage_columns(const std::vector<Result>& results) {
 
 std::string csv_text(const std::vector<Result>& results, const std::vector<std::string>& columns) {
     std::ostringstream out;
+    out.precision(12); // the checks compare columns (Graham's bound) to far below 6 digits
     out << "case,n,threads,schedule,us_per_particle_step";
     for (const auto& name : columns)
         out << "," << name;

@@ -47,7 +47,9 @@ EngineState Simulation<Dim>::save_state() const {
     s.velocity_components = p_.velocity_components();
     s.ids = p_.ids();
     p_.allocated().for_each([&](Field f) {
-        if (physics::is_derived(f)) return; // recomputed before it is read
+        // Recomputed before it is read, except at particles that individual
+        // steps leave inactive: there it is state until their step ends.
+        if (physics::is_derived(f) && !individual_) return;
         for (int c = 0; c < p_.components(f); ++c) {
             const double* x = p_.col(f, c);
             s.columns.emplace_back(column_key(f, c), std::vector<double>(x, x + p_.size()));
@@ -60,6 +62,12 @@ EngineState Simulation<Dim>::save_state() const {
     for (const auto& e : effects_)
         for (const auto& st : e.state)
             s.effects.emplace_back(e.name + "." + st.name, st.save());
+    if (individual_) { // the clock, and the limits the next cycle's bins come from
+        s.effects.emplace_back("timestep hierarchy.clock", clock_.save());
+        const auto dt = plan_.particle_dt();
+        s.effects.emplace_back("timestep hierarchy.limits",
+                               std::vector<double>(dt.begin(), dt.end()));
+    }
     for (std::size_t k = 0; k < diagnostics_.names().size(); ++k)
         s.diagnostics.emplace_back(diagnostics_.names()[k],
                                    std::vector<double>{diagnostics_.values()[k]});
@@ -78,7 +86,7 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
                                     std::to_string(p_.velocity_components()));
     std::size_t expected_columns = 0;
     p_.allocated().for_each([&](Field f) {
-        if (physics::is_derived(f)) return;
+        if (physics::is_derived(f) && !individual_) return;
         for (int c = 0; c < p_.components(f); ++c, ++expected_columns) {
             const auto& values = require(s.columns, column_key(f, c), n, "checkpoint field");
             std::copy(values.begin(), values.end(), p_.col(f, c));
@@ -106,6 +114,11 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
     for (auto& e : effects_)
         for (auto& st : e.state)
             st.restore(require(s.effects, e.name + "." + st.name, 0, "effect state"));
+    if (individual_) {
+        clock_.restore(require(s.effects, "timestep hierarchy.clock", 3, "timestep state"));
+        plan_.restore_particle_dt(
+            require(s.effects, "timestep hierarchy.limits", n, "timestep state"));
+    }
     std::vector<std::string> names;
     std::vector<double> values;
     for (const auto& [name, v] : s.diagnostics) {

@@ -25,10 +25,44 @@ void Integrator<Dim>::start(Particles<Dim>& p) const {
         }
 }
 
+namespace {
+// One global step dt: everyone opens with dt/2 and is predicted dt/2 further.
+struct GlobalStep {
+    double half;
+    static constexpr bool opens(std::size_t) { return true; }
+    double kick(std::size_t) const { return half; }
+    double predict(std::size_t) const { return half; }
+};
+// Individual steps: particle i opens at its step's first tick and is
+// predicted from its half-step time, mid-step, to the tick `next`.
+struct OwnSteps {
+    const double *begin, *ticks;
+    double now, next, delta;
+    bool opens(std::size_t i) const { return begin[i] == now; }
+    double kick(std::size_t i) const { return 0.5 * ticks[i] * delta; }
+    double predict(std::size_t i) const { return (next - begin[i] - 0.5 * ticks[i]) * delta; }
+};
+} // namespace
+
 template <int Dim>
 NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box, double dt,
                                           std::size_t blocks, std::size_t block_size) const {
-    const double half = 0.5 * dt;
+    return sweep(p, box, dt, GlobalStep{0.5 * dt}, blocks, block_size);
+}
+
+template <int Dim>
+NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box, const Ticks& t,
+                                          std::size_t blocks, std::size_t block_size) const {
+    const OwnSteps s{p.col(Field::step_begin), p.col(Field::step_ticks), t.now, t.next, t.delta};
+    return sweep(p, box, (t.next - t.now) * t.delta, s, blocks, block_size);
+}
+
+// Opening kick, prediction, drift and the start-of-step copies, per block.
+template <int Dim>
+template <class Schedule>
+NonFinite Integrator<Dim>::sweep(Particles<Dim>& p, const Box<Dim>& box, double dt,
+                                 const Schedule& s, std::size_t blocks,
+                                 std::size_t block_size) const {
     const FieldSet written = drift_writes();
     std::vector<NonFinite> bad(blocks);
     tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
@@ -40,8 +74,8 @@ NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box
                 double* yh = p.col(y.half, c);
                 double* yp = p.col(y.pred, c);
                 for (std::size_t i = i0; i < i1; ++i) {
-                    yh[i] = y0[i] + half * dy[i];
-                    yp[i] = yh[i] + half * dy[i];
+                    if (s.opens(i)) yh[i] = y0[i] + s.kick(i) * dy[i];
+                    yp[i] = yh[i] + s.predict(i) * dy[i];
                 }
             }
         for (int d = 0; d < Dim; ++d) {
@@ -62,8 +96,12 @@ NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box
             }
         }
         for (const auto& k : keep_)
-            for (int c = 0; c < p.components(k.from); ++c)
-                std::copy(p.col(k.from, c) + i0, p.col(k.from, c) + i1, p.col(k.to, c) + i0);
+            for (int c = 0; c < p.components(k.from); ++c) {
+                const double* from = p.col(k.from, c);
+                double* to = p.col(k.to, c);
+                for (std::size_t i = i0; i < i1; ++i)
+                    if (s.opens(i)) to[i] = from[i];
+            }
         // Checked while the block is still in cache: positions and predictions
         // (a non-finite half step or rate makes the prediction non-finite too).
         bool finite = true;
@@ -93,8 +131,8 @@ NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box
 }
 
 template <int Dim>
-void Integrator<Dim>::close(Particles<Dim>& p, double dt,
-                            std::span<const std::uint32_t> active) const {
+void Integrator<Dim>::close(Particles<Dim>& p, double dt, std::span<const std::uint32_t> active,
+                            std::span<const double> step) const {
     // Reads the start-of-step half-step values, so a repeated step gives the same result.
     const double half = 0.5 * dt;
     for (const auto& y : evolved_)
@@ -102,8 +140,12 @@ void Integrator<Dim>::close(Particles<Dim>& p, double dt,
             double* out = p.col(y.value, c);
             const double* yh = p.col(y.half, c);
             const double* dy = p.col(y.rate, c);
-            for (const std::uint32_t i : active)
-                out[i] = yh[i] + half * dy[i];
+            if (step.empty())
+                for (const std::uint32_t i : active)
+                    out[i] = yh[i] + half * dy[i];
+            else
+                for (const std::uint32_t i : active)
+                    out[i] = yh[i] + 0.5 * step[i] * dy[i];
         }
 }
 

@@ -32,8 +32,21 @@ public:
     // non-finite value it wrote (block order), if any.
     NonFinite open_and_drift(Particles<Dim>& p, const Box<Dim>& box, double dt, std::size_t blocks,
                              std::size_t block_size) const;
-    // Closing kick of the given particles.
-    void close(Particles<Dim>& p, double dt, std::span<const std::uint32_t> active) const;
+    // Individual timesteps (engine/timestep_hierarchy.hpp), the clock going
+    // from tick `now` to tick `next` of `delta` seconds each: the particles
+    // whose step begins now (step_begin) take their opening kick of half
+    // their step (step_ticks); every particle drifts next - now ticks and is
+    // predicted to `next`. With every particle in one step it is the sweep
+    // above, bit for bit.
+    struct Ticks {
+        double now, next, delta;
+    };
+    NonFinite open_and_drift(Particles<Dim>& p, const Box<Dim>& box, const Ticks& ticks,
+                             std::size_t blocks, std::size_t block_size) const;
+    // Closing kick of the given particles; `step`: each particle's own step
+    // (empty: dt for all).
+    void close(Particles<Dim>& p, double dt, std::span<const std::uint32_t> active,
+               std::span<const double> step = {}) const;
 
     // What the closing kick reads (own) and writes, for the graph's edges.
     physics::Access closing_access() const;
@@ -42,6 +55,9 @@ public:
     const std::vector<physics::Evolved>& evolved() const { return evolved_; }
 
 private:
+    template <class Schedule>
+    NonFinite sweep(Particles<Dim>& p, const Box<Dim>& box, double drift, const Schedule& s,
+                    std::size_t blocks, std::size_t block_size) const;
     std::vector<physics::Evolved> evolved_;
     std::vector<physics::Keep> keep_;
 };

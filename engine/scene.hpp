@@ -61,6 +61,11 @@ struct NumericsConfig {
     double diffusion_factor = 0.1; // dt < C h^2 / D for physical viscosity and resistivity
     double skin = 0.3;             // neighbour search radius = R h (1 + skin); see --skin
     std::size_t block_size = 0;    // 0: chosen from N, never from the thread count
+    // Individual timesteps (engine/timestep_hierarchy.hpp): each particle in
+    // the longest power-of-two step its limits allow, at most timestep_levels
+    // levels (factors of 2) below the longest (1: one global step).
+    bool individual_timesteps = false;
+    int timestep_levels = 31;
 
     // hfact, or the kernel's default when it is 0: the one place the fallback lives.
     double resolved_hfact() const {

@@ -47,6 +47,31 @@ std::vector<physics::Effect<Dim>> checked_effects(const Scene<Dim>& scene, Parti
     return effects;
 }
 
+// Individual timesteps need every stage to work on the active particles
+// alone: a global hook (it sees every particle at once) or a subcycle (one
+// node over all blocks) would update the inactive ones too.
+template <int Dim>
+void check_individual_support(const NumericsConfig& num,
+                              const std::vector<physics::Effect<Dim>>& effects) {
+    if (!num.individual_timesteps) return;
+    if (num.timestep_levels < 1 || num.timestep_levels > TimestepBins::max_level + 1)
+        throw std::invalid_argument("timestep_levels " + std::to_string(num.timestep_levels) +
+                                    " is not in [1, " +
+                                    std::to_string(TimestepBins::max_level + 1) + "]");
+    for (const auto& e : effects) {
+        for (const auto& h : e.hooks)
+            if (h.stage == physics::Stage::external_reduce || h.stage == physics::Stage::reduce)
+                throw std::invalid_argument(
+                    "individual timesteps do not support " + e.name + " yet: its '" +
+                    physics::stage_name(h.stage) +
+                    "' hook works on every particle at once (use global timesteps)");
+        for (const auto& sc : e.subcycles)
+            if (sc.rounds > 0)
+                throw std::invalid_argument("individual timesteps do not support " + e.name +
+                                            "'s subcycles yet (use global timesteps)");
+    }
+}
+
 // True when every block's halo is a subset of its halo in `wide` (same block count).
 bool halos_within(const BlockHalos& halos, const BlockHalos& wide) {
     if (halos.size() != wide.size() || wide.empty()) return false;
@@ -70,7 +95,13 @@ Simulation<Dim>::Simulation(Scene<Dim> scene, Particles<Dim> initial,
             StepState<Dim>{p_, columns_, neighbours_, integrator_, reducer_, dt_, time_,
                            scene_.numerics.kernel, physics::PeriodicWrap<Dim>(scene_.box.periods()),
                            hfact_, scene_.numerics.h_tolerance}) {
+    individual_ = scene_.numerics.individual_timesteps;
+    check_individual_support(scene_.numerics, effects_);
     allocate();
+    if (individual_)
+        for (const Field f : {Field::step_begin, Field::step_ticks})
+            p_.allocate(f);
+    refresh_columns();
     const std::size_t blocks = neighbours_.block_count(p_.size());
     plan_.set_blocks(blocks, neighbours_.block_size(), p_.size());
     reducer_.resize(blocks);
@@ -123,6 +154,7 @@ void Simulation<Dim>::rebuild_neighbours() {
         stats_.graph += seconds_since(tg);
     }
     ++stats_.rebuilds;
+    if (in_substep_) activate(); // the store was sorted: the active set moved
     timers_.record_phase_event("neighbours", steps_, t0);
     timers_.add_phase("neighbours", seconds_since(t0));
 }
@@ -171,14 +203,19 @@ void Simulation<Dim>::run_graph() {
         ++stats_.reruns;
         rebuild_neighbours();
     }
-    diagnostics_ = reducer_.combine(p_.size());
-    dt_next_ = plan_.min_dt();
+    // A substep that leaves some particles mid-step has partial sums only.
+    if (!in_substep_) {
+        diagnostics_ = reducer_.combine(p_.size());
+        dt_next_ = plan_.min_dt();
+    }
     update_bins();
 }
 
 template <int Dim>
 void Simulation<Dim>::update_bins() {
-    if (!track_bins_) return;
+    // With individual steps the inactive particles' lists may be stale: the
+    // bins are the clock's own, taken at each cycle's start.
+    if (!track_bins_ || individual_) return;
     const auto t0 = std::chrono::steady_clock::now();
     bins_ = engine::timestep_bins(plan_.particle_dt(), neighbours_.interactions(),
                                   {neighbours_.block_size(), &neighbours_.halos()});
@@ -211,8 +248,56 @@ void Simulation<Dim>::initialise() {
 }
 
 template <int Dim>
+void Simulation<Dim>::activate() {
+    clock_.activate(p_, next_tick_, active_mask_, own_step_);
+    const auto& per_block = plan_.set_active(active_mask_, own_step_);
+    active_count_ = 0;
+    for (std::size_t b = 0; b < per_block.size(); ++b) {
+        graph_.active()[b] = !per_block[b].empty();
+        active_count_ += per_block[b].size();
+    }
+}
+
+// One substep of the individual timesteps (engine/timestep_hierarchy.hpp).
+template <int Dim>
+double Simulation<Dim>::substep(double dt_max) {
+    if (clock_.synchronised()) {
+        const auto bins = engine::timestep_bins(plan_.particle_dt(), neighbours_.interactions(),
+                                                {neighbours_.block_size(), &neighbours_.halos()});
+        clock_.begin_cycle(p_, bins, time_, dt_max, scene_.numerics.timestep_levels);
+    }
+    const double now = clock_.tick();
+    next_tick_ = clock_.next_tick(p_);
+    dt_ = (next_tick_ - now) * clock_.delta();
+    const auto t0 = std::chrono::steady_clock::now();
+    if (const auto bad = integrator_.open_and_drift(
+            p_, scene_.box, {now, next_tick_, clock_.delta()}, graph_.block_count(), block_size());
+        bad.found())
+        throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
+                             " in stage 'drift' at step " + std::to_string(steps_) +
+                             ": particle id " + std::to_string(p_.ids()[bad.particle]));
+    timers_.record_phase_event("drift", steps_, t0);
+    timers_.add_phase("drift", seconds_since(t0));
+    in_substep_ = true;
+    if (!neighbours_.valid(p_)) rebuild_neighbours();
+    activate();
+    run_graph();
+    clock_.advance(p_, next_tick_, plan_.particle_dt(), active_mask_);
+    in_substep_ = false;
+    stats_.particle_updates += static_cast<double>(active_count_);
+    if (clock_.synchronised()) { // the next cycle begins from every particle's limit
+        diagnostics_ = reducer_.combine(p_.size());
+        dt_next_ = plan_.min_dt();
+    }
+    time_ = clock_.time();
+    ++steps_;
+    return dt_;
+}
+
+template <int Dim>
 double Simulation<Dim>::step(double dt_max) {
     if (!neighbours_.built()) initialise();
+    if (individual_) return substep(dt_max);
     dt_ = std::min(dt_next_, dt_max);
     if (!(dt_ > 0) || !std::isfinite(dt_))
         throw NumericalError("timestep " + std::to_string(dt_) + " at step " +
@@ -224,16 +309,20 @@ double Simulation<Dim>::step(double dt_max) {
         throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
                              " in stage 'drift' at step " + std::to_string(steps_) +
                              ": particle id " + std::to_string(p_.ids()[bad.particle]));
-    if (track_bins_ && !bins_.level.empty()) { // the bins this step's particles were in
+    if (track_bins_) { // the bins this step's particles were in
         const auto n = static_cast<double>(p_.size());
         stats_.global_updates += n;
-        const double steps = std::isfinite(bins_.dt_min) ? dt_ / bins_.dt_min : 1.0;
-        stats_.individual_updates += n * bins_.update_fraction() * steps;
+        // None yet after a restore (the limits come from the graph): no gain counted.
+        const double steps = !bins_.level.empty() && std::isfinite(bins_.dt_min)
+                                 ? bins_.update_fraction() * dt_ / bins_.dt_min
+                                 : 1.0;
+        stats_.individual_updates += n * steps;
     }
     timers_.record_phase_event("drift", steps_, t0);
     timers_.add_phase("drift", seconds_since(t0));
     if (!neighbours_.valid(p_)) rebuild_neighbours();
     run_graph();
+    stats_.particle_updates += static_cast<double>(p_.size());
     time_ += dt_;
     ++steps_;
     return dt_;

@@ -27,6 +27,7 @@
 #include "engine/step_plan.hpp"
 #include "engine/timers.hpp"
 #include "engine/timestep_bins.hpp"
+#include "engine/timestep_hierarchy.hpp"
 
 #include <memory>
 #include <string>
@@ -40,6 +41,7 @@ struct StepStats {
     std::size_t density_evaluations = 0; // kernel-sum passes, summed over particles
     std::size_t reruns = 0;              // steps repeated because h outgrew the lists
     std::size_t bisections = 0;          // h solves where Newton-Raphson gave way to bisection
+    double particle_updates = 0;         // particles whose forces a step computed, summed
     // Wall seconds of the rebuild phases, summed over rebuilds.
     double sort = 0, permute = 0, tree = 0, query = 0, halos = 0, graph = 0;
     // With the timestep bins tracked: particle updates the steps took (N per
@@ -64,8 +66,13 @@ public:
     // present h, does not fit twice into the periodic box (checked again by
     // every neighbour search); cheap, so a caller can refuse bad input first.
     void check_support_fits_box() const;
-    // One step of min(dt_cfl, dt_max); returns the dt taken.
+    // One step of min(dt_cfl, dt_max); returns the dt taken. With individual
+    // timesteps, one substep: from one particle step's end to the next
+    // (within a cycle that ends at most dt_max after its start).
     double step(double dt_max);
+    // Every particle at the same time: always with global steps, at the end
+    // of each cycle with individual ones. Diagnostics are taken only then.
+    bool synchronised() const { return !individual_ || clock_.synchronised(); }
 
     // Everything the next step depends on (see engine/engine_state.hpp).
     EngineState save_state() const;
@@ -111,6 +118,8 @@ private:
     void rebuild_neighbours();
     void run_graph();
     void update_bins();
+    double substep(double dt_max);
+    void activate(); // the particles whose step ends at next_tick_ (individual steps)
     std::string outgrowing() const; // names the particle whose h outgrew its list
 
     Scene<Dim> scene_;
@@ -128,6 +137,14 @@ private:
     Schedule schedule_ = Schedule::graph;
     bool track_bins_ = false;
     TimestepBins bins_;
+    // Individual timesteps: the clock, this substep's end, who it updates.
+    bool individual_ = false;
+    TimestepHierarchy<Dim> clock_;
+    double next_tick_ = 0;
+    bool in_substep_ = false;
+    std::vector<char> active_mask_;
+    std::vector<double> own_step_;
+    std::size_t active_count_ = 0;
     double dt_ = 0, dt_next_ = 0, time_ = 0;
     std::size_t steps_ = 0;
     StepStats stats_;

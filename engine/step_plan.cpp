@@ -53,6 +53,8 @@ void StepPlan<Dim>::set_blocks(std::size_t blocks, std::size_t block_size, std::
             active_[b].push_back(static_cast<std::uint32_t>(i));
     all_.resize(n);
     std::iota(all_.begin(), all_.end(), 0u);
+    block_size_ = block_size;
+    step_ = {};
     block_dt_.assign(blocks, 0);
     particle_dt_.assign(n, 0);
     block_h_limited_.assign(blocks, 0);
@@ -60,6 +62,19 @@ void StepPlan<Dim>::set_blocks(std::size_t blocks, std::size_t block_size, std::
     block_unconverged_.assign(blocks, -1);
     block_first_limited_.assign(blocks, -1);
     block_evals_.assign(blocks, 0);
+}
+
+template <int Dim>
+const std::vector<std::vector<std::uint32_t>>&
+StepPlan<Dim>::set_active(std::span<const char> active, std::span<const double> step) {
+    for (std::size_t b = 0; b < active_.size(); ++b) {
+        active_[b].clear();
+        const std::size_t last = std::min(active.size(), (b + 1) * block_size_);
+        for (std::size_t i = b * block_size_; i < last; ++i)
+            if (active[i]) active_[b].push_back(static_cast<std::uint32_t>(i));
+    }
+    step_ = step;
+    return active_;
 }
 
 template <int Dim>
@@ -79,7 +94,9 @@ physics::BlockContext<Dim> StepPlan<Dim>::candidate_context(std::size_t b) const
     const auto& lists = s_.neighbours.lists();
     ctx.offset = lists.offset.data();
     ctx.index = lists.index.data();
-    ctx.dt = s_.dt;
+    // With individual steps s_.dt is the substep: the clock's, no particle's.
+    ctx.dt = step_.empty() ? s_.dt : std::numeric_limits<double>::quiet_NaN();
+    ctx.step = step_.empty() ? nullptr : step_.data();
     ctx.time = s_.time + s_.dt;
     ctx.wrap = s_.wrap;
     return ctx;
@@ -265,7 +282,7 @@ void StepPlan<Dim>::add_integrate_stage(std::vector<Stage>& st) {
         const auto ctx = context(b);
         for (const auto& [run, v] : hooks)
             run(ctx, v);
-        s_.integrator.close(s_.particles, s_.dt, ctx.active);
+        s_.integrator.close(s_.particles, s_.dt, ctx.active, step_);
         constexpr double unlimited = std::numeric_limits<double>::infinity();
         double* dt = particle_dt_.data();
         for (const std::uint32_t i : ctx.active)

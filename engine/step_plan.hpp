@@ -61,8 +61,14 @@ public:
     bool start();
     // The effects' prepare hooks (serially, once per step before the graph).
     void prepare();
-    // Per-block active particles (today: all of the block).
+    // Per-block active particles: every particle of the block.
     void set_blocks(std::size_t blocks, std::size_t block_size, std::size_t n);
+    // Individual timesteps: only the particles with active[i] != 0 are
+    // updated, each over its own step[i] (engine/timestep_hierarchy.hpp);
+    // blocks left without one do nothing. Returns the active particles per
+    // block. step must stay valid until the next call.
+    const std::vector<std::vector<std::uint32_t>>& set_active(std::span<const char> active,
+                                                              std::span<const double> step);
 
     // After a run: throws NumericalError naming the stage, the particle that
     // carries the bad value, the step and the time.
@@ -70,6 +76,7 @@ public:
     double min_dt() const;
     // Each particle's largest allowed step after the last graph run (store order).
     std::span<const double> particle_dt() const { return particle_dt_; }
+    void restore_particle_dt(const std::vector<double>& dt) { particle_dt_ = dt; }
     bool h_limited() const;
     std::size_t density_evaluations() const;
     // Solves of the last run that fell back to bisection, and the first
@@ -120,6 +127,8 @@ private:
     ForceWalkRunner<Dim> force_walk_;
     std::vector<std::vector<std::uint32_t>> active_;
     std::vector<std::uint32_t> all_;
+    std::span<const double> step_; // each particle's own step; empty: the global dt
+    std::size_t block_size_ = 0;
     std::vector<std::pair<std::string, std::vector<Participant>>> participants_;
     std::map<std::string, physics::AccessLog> access_logs_; // by participant, stable addresses
     std::vector<physics::Access> stage_access_;

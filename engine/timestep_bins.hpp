@@ -9,8 +9,10 @@
 //   bins.histogram();       // particles per level, level 0 the smallest step
 //   bins.update_fraction(); // updates with individual steps / with global ones
 //
-// The engine still steps globally; these bins say what individual steps
-// would cost (docs/design.md section 3.1).
+// With global steps, these bins say what individual steps would save
+// (--timestep-bins); with individual steps, each cycle of the hierarchy takes
+// its particles' first steps from them (engine/timestep_hierarchy.hpp,
+// docs/design.md section 3.1).
 #pragma once
 
 #include "engine/neighbour_maintenance.hpp"

@@ -66,8 +66,11 @@ struct BlockContext {
     // offsets; null before the density solve (then neighbours = candidates).
     const std::uint32_t* pair_index = nullptr;
     const std::uint32_t* pair_count = nullptr;
-    double dt = 0;   // the step being taken
+    double dt = 0;   // the step being taken (global steps; NaN with individual ones)
     double time = 0; // the time the stage's values are for: the end of the step
+    // With individual timesteps, each particle's own step (null: dt for all).
+    const double* step = nullptr;
+    double dt_of(std::size_t i) const { return step ? step[i] : dt; }
     PeriodicWrap<Dim> wrap;
     // Every b that may interact with i this step (walks after the density solve).
     std::span<const std::uint32_t> neighbours(std::size_t i) const {

@@ -65,6 +65,10 @@ enum class Field : int {
     grad_u_norm,
     laplacian_u,
     drive_acceleration, // turbulence driving at the predicted positions, mean removed
+    // Individual timesteps (engine/timestep_hierarchy.hpp): the tick its step
+    // began at and its length in ticks, exact integers held as doubles.
+    step_begin,
+    step_ticks,
     count
 };
 
@@ -126,6 +130,8 @@ inline constexpr std::array<FieldInfo, static_cast<std::size_t>(Field::count)> f
     {"grad_u_norm", Shape::scalar},
     {"laplacian_u", Shape::scalar},
     {"drive_acceleration", Shape::velocity},
+    {"step_begin", Shape::scalar},
+    {"step_ticks", Shape::scalar},
 }};
 
 constexpr std::string_view field_name(Field f) {

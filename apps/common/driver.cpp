@@ -516,6 +516,13 @@ void Run<Dim>::write_summary(const engine::Simulation<Dim>& sim, nlohmann::json 
         static_cast<double>(st.density_evaluations) /
         (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
     if (opt_.timestep_bins) summary["timestep_bins"] = timestep_bins_summary(sim, true);
+    summary["particle_updates"] = st.particle_updates;
+    if (opt_.individual_timesteps)
+        std::cout << "individual timesteps: " << sim.steps() - first_step << " substeps, "
+                  << std::setprecision(4)
+                  << st.particle_updates / static_cast<double>(sim.particles().size())
+                  << " updates per particle (global steps update every particle every step; the "
+                     "table's us per particle per step is per substep)\n";
     summary["outputs"] = outputs_;
     nlohmann::json diag = nlohmann::json::object();
     try { // the app's profiles and plots: a failed write still leaves summary.json
@@ -595,7 +602,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
                 break;
             }
             sim.step(cursor_.next_output - sim.time());
-            log_row(sim);
+            if (sim.synchronised()) log_row(sim); // diagnostics need every particle at t
             monitor.after_step(sim); // before the output: a runaway state is not written
             if (sim.time() >= cursor_.next_output - eps) {
                 output(sim, monitor, on_output);

@@ -90,6 +90,17 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
     app.add_flag("--quiet", opt.quiet, "no progress line");
     app.add_flag("--no-plot", opt.no_plot, "skip the PNG plots");
     app.add_flag("--no-snapshots", opt.no_snapshots, "write no HDF5 snapshots");
+    app.add_flag("--individual-timesteps", opt.individual_timesteps,
+                 "individual timesteps: each particle takes the longest power-of-two step its "
+                 "limits allow (within a factor 4 of its neighbours'), and a substep updates "
+                 "only the particles whose step ends there; hydro and MHD without driving or "
+                 "cleaning subcycles");
+    app.add_option("--timestep-levels", opt.timestep_levels,
+                   "with --individual-timesteps: at most this many levels of steps, each half "
+                   "the one above (1: every particle takes the shortest step, as with global "
+                   "steps)")
+        ->check(int_range(1, 31))
+        ->capture_default_str();
     app.add_flag("--timestep-bins", opt.timestep_bins,
                  "sort the particles into power-of-two timestep bins after every step and report "
                  "how many fewer particle updates individual timesteps would take (the run "
@@ -182,6 +193,8 @@ engine::NumericsConfig numerics_from(const CommonOptions& opt) {
     num.beta = opt.beta;
     num.block_size = opt.block_size;
     num.skin = opt.skin;
+    num.individual_timesteps = opt.individual_timesteps;
+    num.timestep_levels = opt.timestep_levels;
     return num;
 }
 

@@ -83,8 +83,8 @@ Effect<Dim> conduction(const ConductivitySwitch& sw) {
                                            const double* aold = v.own(F::alpha_cond_old);
                                            const double* cs = v.own(F::sound_speed);
                                            for (const std::uint32_t i : ctx.active)
-                                               au[i] = price08_alpha_u(aold[i], ctx.dt, h[i], in[i],
-                                                                       u[i], cs[i], lim);
+                                               au[i] = price08_alpha_u(aold[i], ctx.dt_of(i), h[i],
+                                                                       in[i], u[i], cs[i], lim);
                                        } else {
                                            for (const std::uint32_t i : ctx.active)
                                                au[i] = gradient_alpha_u(h[i], in[i], u[i], lim);

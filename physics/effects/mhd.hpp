@@ -234,7 +234,7 @@ Effect<Dim> resistivity(const ResistivitySwitch& sw, ResistiveSignal signal) {
                                double* aB = v.write(F::alpha_B);
                                const auto vsig = vsig_of.bind(v);
                                for (const std::uint32_t i : ctx.active)
-                                   aB[i] = pm05_alpha_b(aold[i], ctx.dt, h[i], rho[i], src[i],
+                                   aB[i] = pm05_alpha_b(aold[i], ctx.dt_of(i), h[i], rho[i], src[i],
                                                         vsig(i), lo, hi);
                            }});
     }

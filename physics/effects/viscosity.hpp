@@ -113,7 +113,7 @@ BlockBody<Dim> cd10_update(SwitchLimits lim, SwitchSignal signal) {
             // CD10's h, in alpha_loc and in the decay time alike, is the kernel's support radius.
             const double H = K::radius * h[i];
             const double loc = cd10_alpha_loc(H, ddivv[i], xi, vsig(i), lim.alpha_max);
-            alpha[i] = cd10_alpha(aold[i], ctx.dt, H, loc, vsig(i), lim);
+            alpha[i] = cd10_alpha(aold[i], ctx.dt_of(i), H, loc, vsig(i), lim);
         }
     };
 }
@@ -172,10 +172,10 @@ Effect<Dim> viscosity(const ViscositySwitch& sw, const AnyKernel& kernel, double
                              double* alpha = v.write(F::alpha_visc);
                              const auto vsig = signal.bind(v);
                              for (const std::uint32_t i : ctx.active)
-                                 alpha[i] =
-                                     mm97 ? mm97_alpha(aold[i], ctx.dt, h[i], divv[i], vsig(i), lim)
-                                          : gradient_alpha(aold[i], ctx.dt, h[i], divv[i], vsig(i),
-                                                           lim);
+                                 alpha[i] = mm97 ? mm97_alpha(aold[i], ctx.dt_of(i), h[i], divv[i],
+                                                              vsig(i), lim)
+                                                 : gradient_alpha(aold[i], ctx.dt_of(i), h[i],
+                                                                  divv[i], vsig(i), lim);
                          }});
                 }
             }

@@ -109,6 +109,48 @@ TEST(StabilitySuite, SedovBlastFollowsTheSimilaritySolution) {
     EXPECT_LT(f24.density_l1, f16.density_l1);
 }
 
+// The blast with individual timesteps against the same blast with global
+// ones: the shock radius within 5 % of the global run's, the density
+// profile's L1 against the similarity solution no more than 5 % above it,
+// the total energy within 1e-3, and at least 2x fewer particle updates (the
+// bins promise 3.8x here). The L1 bound was first set two-sided, and the
+// individual run came out 5.6 % below the global one (0.209 against 0.221):
+// rounding each step down to a power of two gives the shocked particles steps
+// up to 2x shorter than the global dt (64 substeps against 39 steps), which
+// is more accurate, not less; what the check guards is a loss of accuracy.
+TEST(StabilitySuite, SedovBlastWithIndividualTimestepsMatchesGlobalSteps) {
+    apps::sedov::SedovConfig cfg;
+    cfg.n = 16;
+    struct Run {
+        apps::sedov::BlastFigures f;
+        nlohmann::json report;
+        double updates;
+        std::size_t steps;
+    };
+    const auto run = [&](bool individual) {
+        auto scene = sedov_scene();
+        scene.numerics.individual_timesteps = individual;
+        engine::Simulation<3> sim(scene, apps::sedov::make_blast(cfg, 1.2));
+        Run r;
+        r.report = run_to(sim, 0.05);
+        r.f = apps::sedov::measure(sim.particles(), sim.time(), cfg);
+        r.updates = sim.stats().particle_updates;
+        r.steps = sim.steps();
+        return r;
+    };
+    const Run global = run(false), own = run(true);
+    std::printf("sedov 16^3: R %.4f global, %.4f individual; L1 %.4f, %.4f; energy drift %.3g, "
+                "%.3g; %zu steps, %zu substeps; %.3gx fewer updates\n",
+                global.f.shock_radius, own.f.shock_radius, global.f.density_l1, own.f.density_l1,
+                global.report["energy_drift"].get<double>(),
+                own.report["energy_drift"].get<double>(), global.steps, own.steps,
+                global.updates / own.updates);
+    EXPECT_NEAR(own.f.shock_radius, global.f.shock_radius, 0.05 * global.f.shock_radius);
+    EXPECT_LT(own.f.density_l1, 1.05 * global.f.density_l1);
+    EXPECT_LT(own.report["energy_drift"].get<double>(), 1e-3);
+    EXPECT_GT(global.updates / own.updates, 2.0);
+}
+
 // The blast is the case individual timesteps exist for: the shocked gas needs
 // steps hundreds of times shorter than the cold gas ahead of it (v_sig 2.6
 // against c_s 4e-3 at t = 0.05). At t = 0.05 the shock holds 17.5 % of the

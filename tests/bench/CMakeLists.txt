@@ -15,3 +15,11 @@ add_test(NAME stability_map_script
                  ${PROJECT_SOURCE_DIR}/bench/stability-map ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${CMAKE_CURRENT_BINARY_DIR}/stability-map)
 set_tests_properties(stability_map_script PROPERTIES TIMEOUT 300)
+
+# bench/timesteps at its smallest (8^3 turbulence, 12^3 Sedov): every run
+# reports its bins, and individual steps would never take more updates.
+add_test(NAME timesteps_script
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_timesteps.py
+                 ${PROJECT_SOURCE_DIR}/bench/timesteps ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 ${CMAKE_CURRENT_BINARY_DIR}/timesteps)
+set_tests_properties(timesteps_script PROPERTIES TIMEOUT 300)

@@ -1,0 +1,139 @@
+#include "engine/timestep_hierarchy.hpp"
+
+#include "engine/checks.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace engine {
+namespace {
+
+constexpr std::size_t grain = 4096;
+
+// The largest power of two (in ticks, 1 to cycle_ticks) with ticks * delta <= dt;
+// 0 when even one tick is too long.
+double ticks_within(double dt, double delta) {
+    double t = double(1u << TimestepBins::max_level);
+    while (t >= 1 && t * delta > dt)
+        t *= 0.5;
+    return t >= 1 ? t : 0;
+}
+
+// The largest power of two dividing the tick n (0 < n < cycle_ticks).
+double alignment(double n) {
+    const auto k = static_cast<std::uint64_t>(n);
+    return static_cast<double>(k & (~k + 1));
+}
+
+} // namespace
+
+template <int Dim>
+void TimestepHierarchy<Dim>::begin_cycle(Particles<Dim>& p, const TimestepBins& bins, double t,
+                                         double dt_max, int levels) {
+    const std::size_t n = p.size();
+    int top = 0; // the longest step's level
+    for (const std::uint8_t L : bins.level)
+        top = std::max<int>(top, std::min<int>(L, levels - 1));
+    const double longest = std::isfinite(bins.dt_min) ? std::ldexp(bins.dt_min, top)
+                                                      : std::numeric_limits<double>::infinity();
+    const double length = std::min(dt_max, longest);
+    if (!(length > 0) || !std::isfinite(length))
+        throw NumericalError("timestep cycle of length " + std::to_string(length) +
+                             " at t = " + std::to_string(t) + " is not positive and finite");
+    start_ = t;
+    tick_ = 0;
+    tick_length_ = std::ldexp(length, -tick_bits);
+    double* begin = p.col(Field::step_begin);
+    double* ticks = p.col(Field::step_ticks);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            // Levels below the longest: each halves the step (at most tick_bits).
+            const int below = top - std::min<int>(bins.level[i], levels - 1);
+            ticks[i] = std::ldexp(cycle_ticks, -below);
+            begin[i] = 0;
+        }
+    });
+}
+
+template <int Dim>
+double TimestepHierarchy<Dim>::next_tick(const Particles<Dim>& p) const {
+    const double* begin = p.col(Field::step_begin);
+    const double* ticks = p.col(Field::step_ticks);
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, p.size(), grain), cycle_ticks,
+        [&](const auto& r, double m) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i)
+                m = std::min(m, begin[i] + ticks[i]);
+            return m;
+        },
+        [](double a, double b) { return std::min(a, b); });
+}
+
+template <int Dim>
+void TimestepHierarchy<Dim>::activate(const Particles<Dim>& p, double next,
+                                      std::vector<char>& active, std::vector<double>& step) const {
+    const double* begin = p.col(Field::step_begin);
+    const double* ticks = p.col(Field::step_ticks);
+    active.resize(p.size());
+    step.resize(p.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p.size(), grain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            active[i] = begin[i] + ticks[i] == next;
+            step[i] = ticks[i] * tick_length_;
+        }
+    });
+}
+
+template <int Dim>
+void TimestepHierarchy<Dim>::advance(Particles<Dim>& p, double next, std::span<const double> limits,
+                                     const std::vector<char>& active) {
+    double* begin = p.col(Field::step_begin);
+    double* ticks = p.col(Field::step_ticks);
+    if (next >= cycle_ticks) { // everyone ends here: the next cycle bins them afresh
+        start_ += cycle_ticks * tick_length_;
+        tick_ = 0;
+        return;
+    }
+    const double aligned = alignment(next);
+    std::vector<char> too_short(p.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p.size(), grain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            if (!active[i]) continue;
+            const double allowed = ticks_within(limits[i], tick_length_);
+            if (allowed == 0) too_short[i] = 1;
+            ticks[i] = std::max(1.0, std::min({allowed, 2 * ticks[i], aligned}));
+            begin[i] = next;
+        }
+    });
+    if (const auto it = std::find(too_short.begin(), too_short.end(), 1); it != too_short.end())
+        throw NumericalError(
+            "particle id " +
+            std::to_string(p.ids()[static_cast<std::size_t>(it - too_short.begin())]) +
+            " needs a step of " +
+            std::to_string(limits[static_cast<std::size_t>(it - too_short.begin())]) +
+            ", below one tick (" + std::to_string(tick_length_) +
+            ") of the cycle that began at t = " + std::to_string(start_));
+    tick_ = next;
+}
+
+template <int Dim>
+void TimestepHierarchy<Dim>::restore(const std::vector<double>& s) {
+    if (s.size() != 3)
+        throw std::invalid_argument("timestep hierarchy state has " + std::to_string(s.size()) +
+                                    " values, not 3");
+    start_ = s[0];
+    tick_length_ = s[1];
+    tick_ = s[2];
+}
+
+template class TimestepHierarchy<1>;
+template class TimestepHierarchy<2>;
+template class TimestepHierarchy<3>;
+
+} // namespace engine

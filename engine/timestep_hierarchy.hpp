@@ -1,0 +1,70 @@
+// Individual timesteps as a hierarchy of power-of-two steps (docs/design.md
+// section 3.1). When every particle is synchronised, a cycle begins: its
+// length T is the longest step the particles' bins allow (engine/
+// timestep_bins.hpp), capped by the caller's dt_max, and it is cut into
+// 2^30 ticks. Particle i steps 2^j ticks at a time (step_ticks) from the
+// tick its step began at (step_begin), both in the particle store, so that
+// they move with the particles when the store is sorted and go into
+// checkpoints. The clock goes from one step's end to the next; the
+// particles whose step ends there are active (the others only drift). After
+// its forces, an active particle takes the largest power-of-two step its
+// limits allow, at most twice its last (so that it never rises far above its
+// neighbours within a cycle) and one that divides the present tick (a step
+// always begins at a multiple of its own length). With one level every
+// particle takes every step together: the global scheme, bit for bit.
+//
+//   clock.begin_cycle(p, bins, dt_max, levels);   // when synchronised()
+//   const double next = clock.next_tick(p);
+//   clock.activate(p, next, active, step);        // who is updated, over what
+//   ... drift, the graph on the active particles ...
+//   clock.advance(p, next, limits, active);       // new steps; the clock moves on
+#pragma once
+
+#include "engine/particles.hpp"
+#include "engine/timestep_bins.hpp"
+
+#include <span>
+#include <vector>
+
+namespace engine {
+
+template <int Dim>
+class TimestepHierarchy {
+public:
+    static constexpr int tick_bits = TimestepBins::max_level;
+    static constexpr double cycle_ticks = double(1u << tick_bits);
+
+    bool synchronised() const { return tick_ == 0; }
+    double tick() const { return tick_; }
+    double delta() const { return tick_length_; } // seconds per tick
+    double time() const { return start_ + tick_ * tick_length_; }
+
+    // At a synchronised time t: the cycle [t, t + T] and every particle's
+    // first step from its level in `bins`, at most `levels` levels below the
+    // longest (levels = 1: one global step).
+    void begin_cycle(Particles<Dim>& p, const TimestepBins& bins, double t, double dt_max,
+                     int levels);
+    // The tick at which the next step ends.
+    double next_tick(const Particles<Dim>& p) const;
+    // active[i]: particle i's step ends at `next`; step[i]: its length in seconds.
+    void activate(const Particles<Dim>& p, double next, std::vector<char>& active,
+                  std::vector<double>& step) const;
+    // After the active particles' forces: their next steps from their
+    // limits (seconds, store order), and the clock at `next`. Throws
+    // NumericalError when a limit falls below one tick.
+    void advance(Particles<Dim>& p, double next, std::span<const double> limits,
+                 const std::vector<char>& active);
+
+    // {start, tick length, tick}: for checkpoints.
+    std::vector<double> save() const { return {start_, tick_length_, tick_}; }
+    void restore(const std::vector<double>& s);
+
+private:
+    double start_ = 0, tick_length_ = 0, tick_ = 0;
+};
+
+extern template class TimestepHierarchy<1>;
+extern template class TimestepHierarchy<2>;
+extern template class TimestepHierarchy<3>;
+
+} // namespace engine

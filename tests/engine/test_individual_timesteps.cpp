@@ -1,0 +1,160 @@
+// Individual timesteps (engine/timestep_hierarchy.hpp): with one level they
+// are the global scheme bit for bit; with many, the particles take steps of
+// their own, the substeps update only the particles whose step ends, the
+// results do not depend on the thread count, a restart in the middle of a
+// cycle continues bit for bit, and scenes the scheme cannot run yet are
+// refused by name.
+#include "support/lattice.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+namespace {
+
+using engine::Field;
+
+// A stirred adiabatic box with a hot spot: the hot gas needs steps several
+// times shorter than the rest, so the particles spread over several levels.
+engine::Scene<3> hot_spot_scene(bool individual, int levels = 31) {
+    engine::Scene<3> scene;
+    scene.box = testing_support::unit_box();
+    scene.eos = engine::Adiabatic{5.0 / 3.0};
+    scene.conductivity = engine::ConductivityConst{1.0};
+    scene.numerics.block_size = 64;
+    scene.numerics.individual_timesteps = individual;
+    scene.numerics.timestep_levels = levels;
+    return scene;
+}
+
+engine::Particles<3> hot_spot(int n) {
+    auto p = testing_support::cubic_lattice(n, 1.0, 1.2);
+    testing_support::perturb_velocities(p, 0.3, 42);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double r2 = 0;
+        for (int d = 0; d < 3; ++d)
+            r2 += std::pow(p.col(Field::position, d)[i] - 0.5, 2);
+        p.col(Field::internal_energy)[i] = 1.0 + 1000.0 * std::exp(-r2 / 0.01);
+    }
+    return p;
+}
+
+// Runs to t_end; synchronised at the end (t_end is a cycle's end: step()'s cap).
+std::unique_ptr<engine::Simulation<3>> run_to(const engine::Scene<3>& scene, double t_end,
+                                              int threads = 2) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(threads));
+    auto sim = std::make_unique<engine::Simulation<3>>(scene, hot_spot(10));
+    sim->initialise();
+    while (sim->time() < t_end - 1e-12)
+        sim->step(t_end - sim->time());
+    return sim;
+}
+
+// Every field both runs carry, bit for bit (the step fields only one has).
+void expect_bitwise_equal(const engine::Particles<3>& a, const engine::Particles<3>& b,
+                          const std::string& what) {
+    ASSERT_EQ(a.ids(), b.ids()) << what;
+    for (int f = 0; f < static_cast<int>(Field::count); ++f) {
+        const auto fld = static_cast<Field>(f);
+        if (!a.has(fld) || !b.has(fld)) continue;
+        for (int c = 0; c < engine::component_count<3>(fld); ++c)
+            ASSERT_EQ(0, std::memcmp(a.col(fld, c), b.col(fld, c), a.size() * sizeof(double)))
+                << what << ": field " << engine::field_name(fld) << " differs";
+    }
+}
+
+TEST(IndividualTimesteps, OneLevelIsTheGlobalSchemeBitForBit) {
+    const auto global = run_to(hot_spot_scene(false), 0.05);
+    const auto one_level = run_to(hot_spot_scene(true, 1), 0.05);
+    EXPECT_EQ(one_level->steps(), global->steps());
+    EXPECT_EQ(one_level->time(), global->time());
+    expect_bitwise_equal(one_level->particles(), global->particles(), "one level");
+    EXPECT_EQ(one_level->diagnostics()["total"], global->diagnostics()["total"]);
+}
+
+// With every level allowed the hot spot's particles take shorter steps than
+// the rest: fewer particle updates than global steps for the same time, at
+// least 80 % of the saving the global run's own bins promise (the bins rise
+// at most one level per step within a cycle, so some saving is given up),
+// the energy to the integrator's accuracy, and every particle at t_end.
+TEST(IndividualTimesteps, ParticlesTakeTheirOwnStepsAndKeepTheEnergy) {
+    auto estimate = hot_spot_scene(false);
+    const auto global = [&] {
+        auto sim = std::make_unique<engine::Simulation<3>>(estimate, hot_spot(10));
+        sim->track_timestep_bins(true);
+        sim->initialise();
+        while (sim->time() < 0.05 - 1e-12)
+            sim->step(0.05 - sim->time());
+        return sim;
+    }();
+    const double promised = global->stats().global_updates / global->stats().individual_updates;
+    const auto own = run_to(hot_spot_scene(true), 0.05);
+    EXPECT_TRUE(own->synchronised());
+    EXPECT_EQ(own->time(), global->time());
+    const double n = static_cast<double>(global->particles().size());
+    const double saved = global->stats().particle_updates / own->stats().particle_updates;
+    std::printf("hot spot: %zu global steps, %zu substeps; updates %.0f global, %.0f individual "
+                "(%.2fx fewer); E %.9f global, %.9f individual\n",
+                global->steps(), own->steps(), global->stats().particle_updates,
+                own->stats().particle_updates, saved, global->diagnostics()["total"],
+                own->diagnostics()["total"]);
+    EXPECT_EQ(global->stats().particle_updates, n * static_cast<double>(global->steps()));
+    std::printf("the global run's bins promised %.2fx\n", promised);
+    EXPECT_GT(saved, 1.0);
+    EXPECT_GT(saved, 0.8 * promised);
+    // The global run's own energy error over these steps bounds what the
+    // leapfrog keeps; individual steps may not be worse than twice it.
+    const auto e0 = [] {
+        engine::Simulation<3> s(hot_spot_scene(false), hot_spot(10));
+        s.initialise();
+        return s.diagnostics()["total"];
+    }();
+    const double err_global = std::abs(global->diagnostics()["total"] - e0) / e0;
+    const double err_own = std::abs(own->diagnostics()["total"] - e0) / e0;
+    std::printf("energy error: global %.3g, individual %.3g\n", err_global, err_own);
+    EXPECT_LT(err_own, std::max(2 * err_global, 1e-4));
+}
+
+TEST(IndividualTimesteps, SameBitsForOneAndTwoThreads) {
+    const auto one = run_to(hot_spot_scene(true), 0.02, 1);
+    const auto two = run_to(hot_spot_scene(true), 0.02, 2);
+    EXPECT_EQ(one->steps(), two->steps());
+    expect_bitwise_equal(one->particles(), two->particles(), "1 against 2 threads");
+}
+
+TEST(IndividualTimesteps, ARestartInTheMiddleOfACycleContinuesBitForBit) {
+    const double t_end = 0.03;
+    const auto straight = run_to(hot_spot_scene(true), t_end);
+    engine::Simulation<3> first(hot_spot_scene(true), hot_spot(10));
+    first.initialise();
+    while (first.synchronised() || first.steps() < 5) // stop mid-cycle
+        first.step(t_end - first.time());
+    const auto state = first.save_state();
+    engine::Simulation<3> again(hot_spot_scene(true), hot_spot(10));
+    again.restore_state(state);
+    EXPECT_FALSE(again.synchronised());
+    while (again.time() < t_end - 1e-12)
+        again.step(t_end - again.time());
+    EXPECT_EQ(again.steps(), straight->steps());
+    expect_bitwise_equal(again.particles(), straight->particles(), "restarted mid-cycle");
+}
+
+TEST(IndividualTimesteps, ADrivenSceneIsRefusedNamingTheDriving) {
+    engine::Scene<3> scene = hot_spot_scene(true);
+    scene.driving = engine::ForcingConfig{};
+    try {
+        engine::Simulation<3> sim(scene, hot_spot(10));
+        FAIL() << "a driven scene with individual timesteps was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("individual timesteps do not support"),
+                  std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("driving"), std::string::npos) << e.what();
+    }
+}
+
+} // namespace
