@@ -131,6 +131,21 @@ NonFinite Integrator<Dim>::sweep(Particles<Dim>& p, const Box<Dim>& box, double 
 }
 
 template <int Dim>
+void Integrator<Dim>::shorten(Particles<Dim>& p, std::span<const std::uint32_t> index,
+                              std::span<const double> old_ticks, double delta) const {
+    const double* ticks = p.col(Field::step_ticks);
+    for (const auto& y : evolved_)
+        for (int c = 0; c < p.components(y.value); ++c) {
+            double* yh = p.col(y.half, c);
+            const double* dy = p.col(y.rate, c);
+            for (std::size_t k = 0; k < index.size(); ++k) {
+                const std::uint32_t i = index[k];
+                yh[i] -= 0.5 * (old_ticks[k] - ticks[i]) * delta * dy[i];
+            }
+        }
+}
+
+template <int Dim>
 void Integrator<Dim>::close(Particles<Dim>& p, double dt, std::span<const std::uint32_t> active,
                             std::span<const double> step) const {
     // Reads the start-of-step half-step values, so a repeated step gives the same result.

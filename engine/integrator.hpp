@@ -43,6 +43,11 @@ public:
     };
     NonFinite open_and_drift(Particles<Dim>& p, const Box<Dim>& box, const Ticks& ticks,
                              std::size_t blocks, std::size_t block_size) const;
+    // Individual timesteps: particle index[k]'s step was cut from old_ticks[k]
+    // to step_ticks ticks after its opening kick; takes back the part of that
+    // kick it will not use, so that its half step is the cut step's.
+    void shorten(Particles<Dim>& p, std::span<const std::uint32_t> index,
+                 std::span<const double> old_ticks, double delta) const;
     // Closing kick of the given particles; `step`: each particle's own step
     // (empty: dt for all).
     void close(Particles<Dim>& p, double dt, std::span<const std::uint32_t> active,

@@ -262,9 +262,11 @@ void Simulation<Dim>::activate() {
 template <int Dim>
 double Simulation<Dim>::substep(double dt_max) {
     if (clock_.synchronised()) {
-        const auto bins = engine::timestep_bins(plan_.particle_dt(), neighbours_.interactions(),
-                                                {neighbours_.block_size(), &neighbours_.halos()});
-        clock_.begin_cycle(p_, bins, time_, dt_max, scene_.numerics.timestep_levels);
+        const BlockLayout layout{neighbours_.block_size(), &neighbours_.halos()};
+        const auto bins =
+            engine::timestep_bins(plan_.particle_dt(), neighbours_.interactions(), layout);
+        clock_.begin_cycle(p_, bins, plan_.particle_dt(), neighbours_.interactions(), layout, time_,
+                           dt_max, scene_.numerics.timestep_levels);
     }
     const double now = clock_.tick();
     next_tick_ = clock_.next_tick(p_);
@@ -283,6 +285,11 @@ double Simulation<Dim>::substep(double dt_max) {
     activate();
     run_graph();
     clock_.advance(p_, next_tick_, plan_.particle_dt(), active_mask_);
+    if (!clock_.synchronised()) {
+        const auto woken = clock_.limit_and_wake(p_, active_mask_, neighbours_.interactions());
+        integrator_.shorten(p_, woken.index, woken.old_ticks, clock_.delta());
+        stats_.woken += woken.index.size();
+    }
     in_substep_ = false;
     stats_.particle_updates += static_cast<double>(active_count_);
     if (clock_.synchronised()) { // the next cycle begins from every particle's limit

@@ -42,6 +42,7 @@ struct StepStats {
     std::size_t reruns = 0;              // steps repeated because h outgrew the lists
     std::size_t bisections = 0;          // h solves where Newton-Raphson gave way to bisection
     double particle_updates = 0;         // particles whose forces a step computed, summed
+    std::size_t woken = 0;               // individual steps cut short by a neighbour's
     // Wall seconds of the rebuild phases, summed over rebuilds.
     double sort = 0, permute = 0, tree = 0, query = 0, halos = 0, graph = 0;
     // With the timestep bins tracked: particle updates the steps took (N per

@@ -148,6 +148,11 @@ TimestepBins timestep_bins(std::span<const double> dt, const InteractionLists& l
     return bins_of(dt, lists, blocks);
 }
 
+void limit_levels(std::vector<std::uint8_t>& level, const InteractionLists& lists,
+                  const BlockLayout& blocks) {
+    limit(level, lists, blocks);
+}
+
 std::vector<std::size_t> TimestepBins::histogram() const {
     std::vector<std::size_t> h;
     for (const std::uint8_t L : level) {

@@ -53,5 +53,9 @@ TimestepBins timestep_bins(std::span<const double> dt, const NeighbourLists& lis
                            const BlockLayout& blocks = {});
 TimestepBins timestep_bins(std::span<const double> dt, const InteractionLists& lists,
                            const BlockLayout& blocks = {});
+// The limiter alone, on levels where one more is twice the step: lowers
+// each until no particle is more than limiter_gap levels above a neighbour.
+void limit_levels(std::vector<std::uint8_t>& level, const InteractionLists& lists,
+                  const BlockLayout& blocks = {});
 
 } // namespace engine

@@ -6,6 +6,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -34,10 +35,12 @@ double alignment(double n) {
 } // namespace
 
 template <int Dim>
-void TimestepHierarchy<Dim>::begin_cycle(Particles<Dim>& p, const TimestepBins& bins, double t,
-                                         double dt_max, int levels) {
+void TimestepHierarchy<Dim>::begin_cycle(Particles<Dim>& p, const TimestepBins& bins,
+                                         std::span<const double> dt, const InteractionLists& lists,
+                                         const BlockLayout& blocks, double t, double dt_max,
+                                         int levels) {
     const std::size_t n = p.size();
-    int top = 0; // the longest step's level
+    int top = 0; // the longest step's level above the shortest
     for (const std::uint8_t L : bins.level)
         top = std::max<int>(top, std::min<int>(L, levels - 1));
     const double longest = std::isfinite(bins.dt_min) ? std::ldexp(bins.dt_min, top)
@@ -49,16 +52,22 @@ void TimestepHierarchy<Dim>::begin_cycle(Particles<Dim>& p, const TimestepBins& 
     start_ = t;
     tick_ = 0;
     tick_length_ = std::ldexp(length, -tick_bits);
+    // Levels in ticks (2^L), each particle's own, then limited against its
+    // neighbours'. Every limit is at least dt_min >= T / 2^(levels - 1), so
+    // no particle is left without a whole tick.
+    std::vector<std::uint8_t> level(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i)
+            level[i] = static_cast<std::uint8_t>(
+                std::ilogb(std::max(1.0, ticks_within(dt[i], tick_length_))));
+    });
+    limit_levels(level, lists, blocks);
     double* begin = p.col(Field::step_begin);
     double* ticks = p.col(Field::step_ticks);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            // Levels below the longest: each halves the step (at most tick_bits).
-            const int below = top - std::min<int>(bins.level[i], levels - 1);
-            ticks[i] = std::ldexp(cycle_ticks, -below);
-            begin[i] = 0;
-        }
-    });
+    for (std::size_t i = 0; i < n; ++i) {
+        ticks[i] = std::ldexp(1.0, level[i]);
+        begin[i] = 0;
+    }
 }
 
 template <int Dim>
@@ -107,7 +116,11 @@ void TimestepHierarchy<Dim>::advance(Particles<Dim>& p, double next, std::span<c
             if (!active[i]) continue;
             const double allowed = ticks_within(limits[i], tick_length_);
             if (allowed == 0) too_short[i] = 1;
-            ticks[i] = std::max(1.0, std::min({allowed, 2 * ticks[i], aligned}));
+            // A woken step may not be a power of two; the next one is again.
+            double rise = 1;
+            while (2 * rise <= 2 * ticks[i])
+                rise *= 2;
+            ticks[i] = std::max(1.0, std::min({allowed, rise, aligned}));
             begin[i] = next;
         }
     });
@@ -120,6 +133,51 @@ void TimestepHierarchy<Dim>::advance(Particles<Dim>& p, double next, std::span<c
             ", below one tick (" + std::to_string(tick_length_) +
             ") of the cycle that began at t = " + std::to_string(start_));
     tick_ = next;
+}
+
+template <int Dim>
+typename TimestepHierarchy<Dim>::Woken
+TimestepHierarchy<Dim>::limit_and_wake(Particles<Dim>& p, const std::vector<char>& active,
+                                       const InteractionLists& lists) const {
+    constexpr double factor = double(1u << TimestepBins::limiter_gap);
+    const std::size_t n = p.size();
+    double* begin = p.col(Field::step_begin);
+    double* ticks = p.col(Field::step_ticks);
+    const std::vector<double> before(ticks, ticks + n); // Jacobi: read the old, write the new
+    // The earliest end a waking neighbour asks for (the smallest wins: order-free).
+    constexpr double never = std::numeric_limits<double>::infinity();
+    std::vector<std::atomic<double>> wake_at(n);
+    for (auto& w : wake_at)
+        w.store(never, std::memory_order_relaxed);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            if (!active[i]) continue;
+            double shortest = before[i];
+            for (const std::uint32_t j : lists.of(i))
+                shortest = std::min(shortest, before[j]);
+            // A power of two at most 4x the shortest: it still divides the tick.
+            double mine = before[i];
+            while (mine > factor * shortest)
+                mine *= 0.5;
+            ticks[i] = mine;
+            for (const std::uint32_t j : lists.of(i)) {
+                if (active[j] || !(before[j] > factor * mine)) continue;
+                const double end = tick_ + mine;
+                double seen = wake_at[j].load(std::memory_order_relaxed);
+                while (end < seen && !wake_at[j].compare_exchange_weak(seen, end))
+                    ;
+            }
+        }
+    });
+    Woken woken;
+    for (std::size_t j = 0; j < n; ++j) {
+        const double end = wake_at[j].load(std::memory_order_relaxed);
+        if (!(end < begin[j] + ticks[j])) continue; // not woken, or ends by then anyway
+        woken.index.push_back(static_cast<std::uint32_t>(j));
+        woken.old_ticks.push_back(ticks[j]);
+        ticks[j] = end - begin[j]; // not a power of two: the next step from `end` is again
+    }
+    return woken;
 }
 
 template <int Dim>

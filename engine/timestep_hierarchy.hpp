@@ -39,11 +39,14 @@ public:
     double delta() const { return tick_length_; } // seconds per tick
     double time() const { return start_ + tick_ * tick_length_; }
 
-    // At a synchronised time t: the cycle [t, t + T] and every particle's
-    // first step from its level in `bins`, at most `levels` levels below the
-    // longest (levels = 1: one global step).
-    void begin_cycle(Particles<Dim>& p, const TimestepBins& bins, double t, double dt_max,
-                     int levels);
+    // At a synchronised time t: the cycle [t, t + T], T the longest step
+    // `bins` allow but at most `levels` levels above the shortest (levels =
+    // 1: one global step) and at most dt_max; then each particle's first
+    // step, the longest T / 2^k within its own limit dt[i], under the limiter
+    // over `lists` (a factor 4 between neighbours).
+    void begin_cycle(Particles<Dim>& p, const TimestepBins& bins, std::span<const double> dt,
+                     const InteractionLists& lists, const BlockLayout& blocks, double t,
+                     double dt_max, int levels);
     // The tick at which the next step ends.
     double next_tick(const Particles<Dim>& p) const;
     // active[i]: particle i's step ends at `next`; step[i]: its length in seconds.
@@ -54,6 +57,23 @@ public:
     // NumericalError when a limit falls below one tick.
     void advance(Particles<Dim>& p, double next, std::span<const double> limits,
                  const std::vector<char>& active);
+
+    // Within a cycle, after advance() at a tick that is not the cycle's end:
+    // each active particle's new step is cut to at most 4x its neighbours'
+    // shortest, and an inactive neighbour whose step is more than 4x an
+    // active particle's is woken (Saitoh & Makino 2009; Durier & Dalla
+    // Vecchia 2012): its step is cut to end when that particle's next step
+    // ends (the earliest such end, where several wake it), so that a shock
+    // is never missed by a particle asleep on a long step. The cut step need
+    // not be a power of two; the one after it is, and divides its start.
+    // Returns the woken particles (store order) with their steps before the
+    // cut, in ticks, for Integrator::shorten.
+    struct Woken {
+        std::vector<std::uint32_t> index;
+        std::vector<double> old_ticks;
+    };
+    Woken limit_and_wake(Particles<Dim>& p, const std::vector<char>& active,
+                         const InteractionLists& lists) const;
 
     // {start, tick length, tick}: for checkpoints.
     std::vector<double> save() const { return {start_, tick_length_, tick_}; }

@@ -31,8 +31,13 @@ def main():
     # The blast has the widest spread of steps: hot shocked gas beside cold.
     if float(rows[2]["update_ratio"]) < 1.5:
         fail(f"sedov: individual steps would save only {rows[2]['update_ratio']}x")
+    # ... and with individual steps it takes fewer updates than with global ones.
+    if not 0 < float(rows[2]["individual_updates"]) < float(rows[2]["updates_global"]):
+        fail(f"sedov: {rows[2]['individual_updates']} updates with individual steps, "
+             f"{rows[2]['updates_global']} with global ones")
     md = open(os.path.join(work, "timesteps.md")).read()
-    for text in ("| run | particles |", "fewer updates", "Phantom on this machine"):
+    for text in ("| run | particles |", "fewer updates", "Phantom on this machine",
+                 "## With individual timesteps"):
         if text not in md:
             fail(f"timesteps.md lacks '{text}'")
     if not os.path.getsize(os.path.join(work, "timestep_bins.png")) > 0:

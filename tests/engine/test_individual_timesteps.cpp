@@ -143,6 +143,35 @@ TEST(IndividualTimesteps, ARestartInTheMiddleOfACycleContinuesBitForBit) {
     expect_bitwise_equal(again.particles(), straight->particles(), "restarted mid-cycle");
 }
 
+// The limiter within a cycle, by hand: particles 0 - 1 - 2 in a chain, the
+// clock at tick 64. Particles 0 and 2 have just ended their steps and taken
+// new ones of 4 and 64 ticks. Particle 1 sleeps on a step of 128 ticks begun
+// at tick 0: more than 4x particle 0's, so it is woken, to end with particle
+// 0's next step at tick 68 (a step of 68 ticks). Particle 2 may take at most
+// 4x its neighbours' shortest (128 before the cut): it keeps 64.
+TEST(IndividualTimesteps, ASleepingNeighbourOfAShortStepIsWoken) {
+    engine::Particles<3> p(3, engine::FieldSet{Field::position, Field::velocity, Field::mass,
+                                               Field::step_begin, Field::step_ticks});
+    engine::TimestepHierarchy<3> clock;
+    clock.restore({0.0, 1e-3, 64.0}); // at tick 64
+    double* begin = p.col(Field::step_begin);
+    double* ticks = p.col(Field::step_ticks);
+    begin[0] = 64, ticks[0] = 4;  // active: its new step
+    begin[1] = 0, ticks[1] = 128; // asleep until tick 128
+    begin[2] = 64, ticks[2] = 64; // active: its new step
+    const std::vector<char> active{1, 0, 1};
+    const std::vector<std::uint64_t> offset{0, 1, 3, 4};
+    const std::vector<std::uint32_t> index{1, 0, 2, 1};
+    const std::vector<std::uint32_t> count{1, 2, 1};
+    const engine::InteractionLists lists{offset.data(), index.data(), count.data()};
+    const auto woken = clock.limit_and_wake(p, active, lists);
+    ASSERT_EQ(woken.index, std::vector<std::uint32_t>{1});
+    EXPECT_EQ(woken.old_ticks, std::vector<double>{128});
+    EXPECT_EQ(ticks[1], 68);
+    EXPECT_EQ(ticks[0], 4);
+    EXPECT_EQ(ticks[2], 64);
+}
+
 TEST(IndividualTimesteps, ADrivenSceneIsRefusedNamingTheDriving) {
     engine::Scene<3> scene = hot_spot_scene(true);
     scene.driving = engine::ForcingConfig{};
