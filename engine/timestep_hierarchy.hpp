@@ -8,16 +8,19 @@
 // checkpoints. The clock goes from one step's end to the next; the
 // particles whose step ends there are active (the others only drift). After
 // its forces, an active particle takes the largest power-of-two step its
-// limits allow, at most twice its last (so that it never rises far above its
-// neighbours within a cycle) and one that divides the present tick (a step
-// always begins at a multiple of its own length). With one level every
-// particle takes every step together: the global scheme, bit for bit.
+// limits allow, at most twice its last, at most 4x its neighbours' shortest,
+// and one that divides the present tick (a step always begins at a multiple
+// of its own length); a neighbour asleep on a step more than 4x longer is
+// woken. With one level every particle takes every step together: the
+// global scheme, bit for bit.
 //
-//   clock.begin_cycle(p, bins, dt_max, levels);   // when synchronised()
+//   clock.begin_cycle(p, bins, dt, lists, layout, t, dt_max, levels); // when synchronised()
 //   const double next = clock.next_tick(p);
 //   clock.activate(p, next, active, step);        // who is updated, over what
 //   ... drift, the graph on the active particles ...
 //   clock.advance(p, next, limits, active);       // new steps; the clock moves on
+//   auto woken = clock.limit_and_wake(p, active, lists); // within 4x of the neighbours
+//   integrator.shorten(p, woken.index, woken.old_ticks, clock.delta());
 #pragma once
 
 #include "engine/particles.hpp"
