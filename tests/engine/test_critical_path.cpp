@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <tuple>
 
@@ -139,14 +140,20 @@ TEST(CriticalPath, StepGraphSpansLieBetweenTheLongestNodeAndTheWork) {
     }
 }
 
-TEST(CriticalPath, SimulationSumsEveryGraphRunsWorkAndSpans) {
+// A stirred adiabatic 10^3 box in blocks of 64: many nodes per stage.
+std::unique_ptr<engine::Simulation<3>> stirred_box() {
     engine::Scene<3> scene;
     scene.box = testing_support::unit_box();
     scene.eos = engine::Adiabatic{5.0 / 3.0};
     scene.numerics.block_size = 64;
     auto p = testing_support::cubic_lattice(10, 1.0, 1.2);
     testing_support::perturb_velocities(p, 0.3, 42);
-    engine::Simulation<3> sim(scene, std::move(p));
+    return std::make_unique<engine::Simulation<3>>(scene, std::move(p));
+}
+
+TEST(CriticalPath, SimulationSumsEveryGraphRunsWorkAndSpans) {
+    auto owned = stirred_box();
+    auto& sim = *owned;
     sim.initialise();
     const auto first = sim.timers().work_span();
     for (int s = 0; s < 3; ++s)
@@ -188,13 +195,8 @@ TEST(ScheduleReplay, HandWorkedGraphsGiveTheirMakespans) {
 }
 
 TEST(ScheduleReplay, ARunsReplayLiesWithinGrahamsBound) {
-    engine::Scene<3> scene;
-    scene.box = testing_support::unit_box();
-    scene.eos = engine::Adiabatic{5.0 / 3.0};
-    scene.numerics.block_size = 64;
-    auto p = testing_support::cubic_lattice(10, 1.0, 1.2);
-    testing_support::perturb_velocities(p, 0.3, 42);
-    engine::Simulation<3> sim(scene, std::move(p));
+    auto owned = stirred_box();
+    auto& sim = *owned;
     const std::vector<int> workers{1, 2, 4, 16, 100000}; // the last: one per node
     sim.replay_schedule_on(workers);
     sim.initialise();
