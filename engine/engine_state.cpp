@@ -21,6 +21,11 @@ const std::vector<double>* find_named(const EngineState::Named& named, const std
     return nullptr;
 }
 
+// The clock's own fields: a checkpoint of global steps has none.
+bool is_clock_field(Field f) {
+    return f == Field::step_begin || f == Field::step_ticks;
+}
+
 const std::vector<double>& require(const EngineState::Named& named, const std::string& key,
                                    std::size_t size, const char* what) {
     const auto* values = find_named(named, key);
@@ -62,12 +67,11 @@ EngineState Simulation<Dim>::save_state() const {
     for (const auto& e : effects_)
         for (const auto& st : e.state)
             s.effects.emplace_back(e.name + "." + st.name, st.save());
-    if (individual_) { // the clock, and the limits the next cycle's bins come from
-        s.effects.emplace_back("timestep hierarchy.clock", clock_.save());
-        const auto dt = plan_.particle_dt();
-        s.effects.emplace_back("timestep hierarchy.limits",
-                               std::vector<double>(dt.begin(), dt.end()));
-    }
+    // The limits the next cycle's bins come from; saved with global steps too,
+    // so that a restart may go on with individual ones.
+    const auto dt = plan_.particle_dt();
+    s.effects.emplace_back("timestep limits", std::vector<double>(dt.begin(), dt.end()));
+    if (individual_) s.effects.emplace_back("timestep hierarchy.clock", clock_.save());
     for (std::size_t k = 0; k < diagnostics_.names().size(); ++k)
         s.diagnostics.emplace_back(diagnostics_.names()[k],
                                    std::vector<double>{diagnostics_.values()[k]});
@@ -84,9 +88,20 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
         throw std::invalid_argument("the checkpoint has " + std::to_string(s.velocity_components) +
                                     " velocity components, this scene " +
                                     std::to_string(p_.velocity_components()));
+    // A checkpoint of either scheme continues with the other where every
+    // particle is at the same time: global steps recompute the derived fields
+    // and drop the clock; individual ones begin a cycle, which makes every
+    // particle active (so nothing derived is read before it is recomputed).
+    const auto* saved_clock = find_named(s.effects, "timestep hierarchy.clock");
+    if (saved_clock && !individual_ && saved_clock->size() == 3 && (*saved_clock)[2] != 0)
+        throw std::invalid_argument(
+            "the checkpoint was written in the middle of a cycle of individual timesteps (not "
+            "every particle at the same time): continue it with individual timesteps");
+    const bool same_scheme = (saved_clock != nullptr) == individual_;
     std::size_t expected_columns = 0;
     p_.allocated().for_each([&](Field f) {
-        if (physics::is_derived(f) && !individual_) return;
+        if (is_clock_field(f) && !saved_clock) return; // begin_cycle sets them
+        if (physics::is_derived(f) && !(individual_ && same_scheme)) return;
         for (int c = 0; c < p_.components(f); ++c, ++expected_columns) {
             const auto& values = require(s.columns, column_key(f, c), n, "checkpoint field");
             std::copy(values.begin(), values.end(), p_.col(f, c));
@@ -96,7 +111,9 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
         for (const auto& [name, values] : s.columns) {
             const auto dot = name.rfind('.');
             const auto f = physics::field_from_name(name.substr(0, dot));
-            if (!f || !p_.has(*f))
+            const bool from_other_scheme =
+                f && !same_scheme && (physics::is_derived(*f) || is_clock_field(*f));
+            if (!f || (!p_.has(*f) && !from_other_scheme))
                 throw std::invalid_argument("the checkpoint holds the field '" + name +
                                             "', which this scene does not use (a different "
                                             "scene?)");
@@ -108,17 +125,20 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
             require(s.neighbour_reference, "x_build." + std::to_string(d), n, "neighbour data");
     neighbours_.restore(p_, x_build,
                         require(s.neighbour_reference, "search_radius", n, "neighbour data"));
+    // The interaction lists as the last graph left them (every particle's
+    // at a synchronised time): a cycle's first bins read them.
+    neighbours_.compact_all(p_);
     refresh_columns();
     graph_.build(plan_.stages(), neighbours_.halos());
     graph_halos_ = neighbours_.halos();
     for (auto& e : effects_)
         for (auto& st : e.state)
             st.restore(require(s.effects, e.name + "." + st.name, 0, "effect state"));
-    if (individual_) {
-        clock_.restore(require(s.effects, "timestep hierarchy.clock", 3, "timestep state"));
-        plan_.restore_particle_dt(
-            require(s.effects, "timestep hierarchy.limits", n, "timestep state"));
-    }
+    plan_.restore_particle_dt(require(s.effects, "timestep limits", n, "timestep state"));
+    if (individual_) // synchronised at the checkpoint's time when it stepped globally
+        clock_.restore(saved_clock
+                           ? require(s.effects, "timestep hierarchy.clock", 3, "timestep state")
+                           : std::vector<double>{s.time, 0, 0});
     std::vector<std::string> names;
     std::vector<double> values;
     for (const auto& [name, v] : s.diagnostics) {

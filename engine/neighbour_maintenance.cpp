@@ -218,6 +218,34 @@ void NeighbourMaintenance<Dim>::compact(std::size_t first, std::size_t last,
 }
 
 template <int Dim>
+void NeighbourMaintenance<Dim>::compact(std::span<const std::uint32_t> particles,
+                                        const std::array<const double*, Dim>& x, const double* h,
+                                        const physics::PeriodicWrap<Dim>& wrap) {
+    // Each run of consecutive particles at once: compact() writes its slack
+    // only into rows it rewrites, so the rows between runs stay as they were.
+    for (std::size_t k = 0; k < particles.size();) {
+        std::size_t end = k + 1;
+        while (end < particles.size() && particles[end] == particles[end - 1] + 1)
+            ++end;
+        compact(particles[k], particles[end - 1] + 1, x, h, wrap);
+        k = end;
+    }
+}
+
+template <int Dim>
+void NeighbourMaintenance<Dim>::compact_all(const Particles<Dim>& p) {
+    std::array<const double*, Dim> x;
+    for (int d = 0; d < Dim; ++d)
+        x[d] = p.col(Field::position, d);
+    const physics::PeriodicWrap<Dim> wrap(box_.periods());
+    const std::size_t n = p.size();
+    tbb::parallel_for(std::size_t(0), block_count(n), [&](std::size_t b) {
+        compact(b * block_size_, std::min(n, (b + 1) * block_size_), x,
+                p.col(Field::smoothing_length), wrap);
+    });
+}
+
+template <int Dim>
 bool NeighbourMaintenance<Dim>::valid(const Particles<Dim>& p) {
     if (!built()) return false;
     const physics::PeriodicWrap<Dim> wrap(box_.periods());

@@ -68,9 +68,17 @@ public:
     // own support test (q < R or r^2 < R^2 h^2) sees a superset of its pairs.
     void compact(std::size_t first, std::size_t last, const std::array<const double*, Dim>& x,
                  const double* h, const physics::PeriodicWrap<Dim>& wrap);
+    // The same for the listed particles (ascending) alone: the other rows keep
+    // what they held (individual timesteps compact the active particles only).
+    void compact(std::span<const std::uint32_t> particles, const std::array<const double*, Dim>& x,
+                 const double* h, const physics::PeriodicWrap<Dim>& wrap);
+    // Every particle, at its present position and h (after a restore).
+    void compact_all(const Particles<Dim>& p);
     // Interaction list of particle i: interaction_index() + lists().offset[i],
     // interaction_count()[i] entries, sorted. Valid after compact() for i
-    // (empty after a rebuild until then).
+    // (empty after a rebuild until then; with individual timesteps an
+    // inactive particle's may be from its last step, so only the active
+    // particles' lists are read within a cycle).
     const std::uint32_t* interaction_index() const { return interaction_index_.data(); }
     const std::uint32_t* interaction_count() const { return interaction_count_.data(); }
     // The same as lists: the kernel neighbours, symmetric (b in a's list

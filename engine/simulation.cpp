@@ -48,8 +48,8 @@ std::vector<physics::Effect<Dim>> checked_effects(const Scene<Dim>& scene, Parti
 }
 
 // Individual timesteps need every stage to work on the active particles
-// alone: a global hook (it sees every particle at once) or a subcycle (one
-// node over all blocks) would update the inactive ones too.
+// alone. A global hook sees only the active ones (StepPlan::set_active); a
+// subcycle (one node walking every block) would update the inactive ones too.
 template <int Dim>
 void check_individual_support(const NumericsConfig& num,
                               const std::vector<physics::Effect<Dim>>& effects) {
@@ -58,18 +58,11 @@ void check_individual_support(const NumericsConfig& num,
         throw std::invalid_argument("timestep_levels " + std::to_string(num.timestep_levels) +
                                     " is not in [1, " +
                                     std::to_string(TimestepBins::max_level + 1) + "]");
-    for (const auto& e : effects) {
-        for (const auto& h : e.hooks)
-            if (h.stage == physics::Stage::external_reduce || h.stage == physics::Stage::reduce)
-                throw std::invalid_argument(
-                    "individual timesteps do not support " + e.name + " yet: its '" +
-                    physics::stage_name(h.stage) +
-                    "' hook works on every particle at once (use global timesteps)");
+    for (const auto& e : effects)
         for (const auto& sc : e.subcycles)
             if (sc.rounds > 0)
                 throw std::invalid_argument("individual timesteps do not support " + e.name +
                                             "'s subcycles yet (use global timesteps)");
-    }
 }
 
 // True when every block's halo is a subset of its halo in `wide` (same block count).

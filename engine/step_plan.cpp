@@ -67,11 +67,13 @@ void StepPlan<Dim>::set_blocks(std::size_t blocks, std::size_t block_size, std::
 template <int Dim>
 const std::vector<std::vector<std::uint32_t>>&
 StepPlan<Dim>::set_active(std::span<const char> active, std::span<const double> step) {
+    all_.clear();
     for (std::size_t b = 0; b < active_.size(); ++b) {
         active_[b].clear();
         const std::size_t last = std::min(active.size(), (b + 1) * block_size_);
         for (std::size_t i = b * block_size_; i < last; ++i)
             if (active[i]) active_[b].push_back(static_cast<std::uint32_t>(i));
+        all_.insert(all_.end(), active_[b].begin(), active_[b].end()); // blocks in particle order
     }
     step_ = step;
     return active_;
@@ -145,7 +147,8 @@ typename StepPlan<Dim>::Hooks StepPlan<Dim>::hooks_at(physics::Stage stage,
     return out;
 }
 
-// A stage made of hooks alone: per block, or one global node over every particle.
+// A stage made of hooks alone: per block, or one global node over every
+// (active) particle.
 template <int Dim>
 void StepPlan<Dim>::add_hook_stage(std::vector<Stage>& st, const char* name, physics::Stage stage,
                                    bool global, bool holds_back_all) {
@@ -158,7 +161,7 @@ void StepPlan<Dim>::add_hook_stage(std::vector<Stage>& st, const char* name, phy
     st.push_back(make_stage(
         name, who,
         [this, hooks, global, compacted](std::size_t b) {
-            const std::size_t block = global ? active_.size() : b; // global: every particle
+            const std::size_t block = global ? active_.size() : b; // global: all_
             const auto ctx = compacted ? context(block) : candidate_context(block);
             for (const auto& [run, v] : hooks)
                 run(ctx, v);
@@ -201,10 +204,9 @@ void StepPlan<Dim>::add_interactions_stage(std::vector<Stage>& st) {
             std::array<const double*, Dim> x;
             for (int d = 0; d < Dim; ++d)
                 x[d] = v.halo(Field::position, d);
-            const auto active = candidate_context(b).active;
-            if (active.empty()) return;
-            s_.neighbours.compact(active.front(), active.back() + 1, x,
-                                  v.halo(Field::smoothing_length), s_.wrap);
+            // The active particles only: no one reads an inactive one's list.
+            s_.neighbours.compact(candidate_context(b).active, x, v.halo(Field::smoothing_length),
+                                  s_.wrap);
         });
     stage.precedes_own = true;
     st.push_back(std::move(stage));

@@ -66,7 +66,9 @@ public:
     // Individual timesteps: only the particles with active[i] != 0 are
     // updated, each over its own step[i] (engine/timestep_hierarchy.hpp);
     // blocks left without one do nothing. Returns the active particles per
-    // block. step must stay valid until the next call.
+    // block. step must stay valid until the next call. A global node (an
+    // external_reduce or reduce hook) then sees the active particles of every
+    // block, in particle order.
     const std::vector<std::vector<std::uint32_t>>& set_active(std::span<const char> active,
                                                               std::span<const double> step);
 
@@ -126,8 +128,8 @@ private:
     StepState<Dim> s_;
     ForceWalkRunner<Dim> force_walk_;
     std::vector<std::vector<std::uint32_t>> active_;
-    std::vector<std::uint32_t> all_;
-    std::span<const double> step_; // each particle's own step; empty: the global dt
+    std::vector<std::uint32_t> all_; // a global node's particles: every one, or the active ones
+    std::span<const double> step_;   // each particle's own step; empty: the global dt
     std::size_t block_size_ = 0;
     std::vector<std::pair<std::string, std::vector<Participant>>> participants_;
     std::map<std::string, physics::AccessLog> access_logs_; // by participant, stable addresses

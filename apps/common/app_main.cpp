@@ -108,13 +108,31 @@ std::vector<std::string> given_flags(const std::vector<std::string>& args) {
     return flags;
 }
 
-// What a restart may change: how the run is driven and recorded, never its physics.
+// What a restart may change: how the run is driven and recorded, never its
+// physics (the timestep scheme only where every particle is at one time:
+// Simulation::restore_state refuses the rest).
 bool is_run_control(const std::string& flag) {
-    static const std::vector<std::string> allowed{
-        "--restart",       "--out",        "--threads",          "--t-end",         "--dt-out",
-        "--quiet",         "--no-plot",    "--no-snapshots",     "--trace",         "--graph-json",
-        "--schedule",      "--max-steps",  "--checkpoint-every", "--checkpoint-dt", "--overwrite",
-        "--max-snapshots", "--divb-limit", "--timestep-bins",    "--help"};
+    static const std::vector<std::string> allowed{"--restart",
+                                                  "--out",
+                                                  "--threads",
+                                                  "--t-end",
+                                                  "--dt-out",
+                                                  "--quiet",
+                                                  "--no-plot",
+                                                  "--no-snapshots",
+                                                  "--trace",
+                                                  "--graph-json",
+                                                  "--schedule",
+                                                  "--max-steps",
+                                                  "--checkpoint-every",
+                                                  "--checkpoint-dt",
+                                                  "--overwrite",
+                                                  "--max-snapshots",
+                                                  "--divb-limit",
+                                                  "--timestep-bins",
+                                                  "--timesteps",
+                                                  "--timestep-levels",
+                                                  "--help"};
     return std::find(allowed.begin(), allowed.end(), flag) != allowed.end();
 }
 

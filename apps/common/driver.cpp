@@ -85,6 +85,21 @@ nlohmann::json timing_table(const engine::Simulation<Dim>& sim, double wall, int
             {"us_per_particle_step", wall * per}};
 }
 
+// With individual timesteps: how many particles took each level of step last,
+// level 0 the longest (each level's step half the one above).
+template <int Dim>
+std::vector<std::size_t> step_occupancy(const engine::Particles<Dim>& p) {
+    const double* ticks = p.col(engine::Field::step_ticks);
+    const double longest = *std::max_element(ticks, ticks + p.size());
+    std::vector<std::size_t> count;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const auto level = static_cast<std::size_t>(std::lround(std::log2(longest / ticks[i])));
+        if (level >= count.size()) count.resize(level + 1, 0);
+        ++count[level];
+    }
+    return count;
+}
+
 // The last step's bins and the updates individual steps would have taken.
 template <int Dim>
 nlohmann::json timestep_bins_summary(const engine::Simulation<Dim>& sim, bool print) {
@@ -517,12 +532,20 @@ void Run<Dim>::write_summary(const engine::Simulation<Dim>& sim, nlohmann::json 
         (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
     if (opt_.timestep_bins) summary["timestep_bins"] = timestep_bins_summary(sim, true);
     summary["particle_updates"] = st.particle_updates;
-    if (opt_.individual_timesteps)
+    summary["timesteps"] = opt_.timesteps;
+    if (opt_.timesteps == "individual") {
+        const auto occupancy = step_occupancy(sim.particles());
+        summary["timestep_occupancy"] = occupancy;
         std::cout << "individual timesteps: " << sim.steps() - first_step << " substeps, "
                   << std::setprecision(4)
                   << st.particle_updates / static_cast<double>(sim.particles().size())
                   << " updates per particle (global steps update every particle every step; the "
-                     "table's us per particle per step is per substep)\n";
+                     "table's us per particle per step is per substep); particles per level of "
+                     "their last step, longest first:";
+        for (const auto c : occupancy)
+            std::cout << " " << c;
+        std::cout << "\n";
+    }
     summary["outputs"] = outputs_;
     nlohmann::json diag = nlohmann::json::object();
     try { // the app's profiles and plots: a failed write still leaves summary.json

@@ -90,13 +90,16 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
     app.add_flag("--quiet", opt.quiet, "no progress line");
     app.add_flag("--no-plot", opt.no_plot, "skip the PNG plots");
     app.add_flag("--no-snapshots", opt.no_snapshots, "write no HDF5 snapshots");
-    app.add_flag("--individual-timesteps", opt.individual_timesteps,
-                 "individual timesteps: each particle takes the longest power-of-two step its "
-                 "limits allow (within a factor 4 of its neighbours'), and a substep updates "
-                 "only the particles whose step ends there; hydro and MHD without driving or "
-                 "cleaning subcycles");
+    app.add_option("--timesteps", opt.timesteps,
+                   "global: every particle takes the shortest particle's step; individual: each "
+                   "particle takes the longest power-of-two step its limits allow (within a "
+                   "factor 4 of its neighbours'), and a substep updates only the particles whose "
+                   "step ends there (not with cleaning subcycles). May change on --restart where "
+                   "every particle is at the same time")
+        ->check(CLI::IsMember({"global", "individual"}))
+        ->capture_default_str();
     app.add_option("--timestep-levels", opt.timestep_levels,
-                   "with --individual-timesteps: at most this many levels of steps, each half "
+                   "with --timesteps individual: at most this many levels of steps, each half "
                    "the one above (1: every particle takes the shortest step, as with global "
                    "steps)")
         ->check(int_range(1, 31))
@@ -116,10 +119,11 @@ void add_common_options(CLI::App& app, CommonOptions& opt, const std::string& n_
                    "and only run controls may change: --out, --threads, --schedule, --t-end, "
                    "--dt-out, --max-snapshots, --max-steps, --checkpoint-every, --checkpoint-dt, "
                    "--divb-limit, --quiet, --no-plot, --no-snapshots, --timestep-bins, --trace, "
-                   "--graph-json. The "
+                   "--graph-json, and --timesteps and --timestep-levels where every particle is "
+                   "at the same time. The "
                    "steps are bitwise those of the run never stopped, whatever --threads and "
-                   "--schedule, unless --dt-out or --t-end changes: steps end on output times, so "
-                   "other output times change the steps after the restart");
+                   "--schedule, unless --dt-out, --t-end or the timesteps change: steps end on "
+                   "output times, so other output times change the steps after the restart");
     app.add_option("--checkpoint-every", opt.checkpoint_every,
                    "wall-clock minutes between checkpoints (0: only at the end and on SIGINT, "
                    "SIGTERM or SIGHUP)")
@@ -193,7 +197,7 @@ engine::NumericsConfig numerics_from(const CommonOptions& opt) {
     num.beta = opt.beta;
     num.block_size = opt.block_size;
     num.skin = opt.skin;
-    num.individual_timesteps = opt.individual_timesteps;
+    num.individual_timesteps = opt.timesteps == "individual";
     num.timestep_levels = opt.timestep_levels;
     return num;
 }

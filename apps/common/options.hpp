@@ -45,8 +45,8 @@ struct CommonOptions {
     bool quiet = false;
     bool no_plot = false;
     bool no_snapshots = false;
-    bool timestep_bins = false; // report what individual timesteps would save
-    bool individual_timesteps = false;
+    bool timestep_bins = false;              // report what individual timesteps would save
+    std::string timesteps = "global";        // global | individual (apps set their own default)
     int timestep_levels = 31;                // at most this many power-of-two levels of steps
     bool describe = false;                   // print the stages and declared fields, then exit
     std::vector<double> body_force{0, 0, 0}; // gx gy gz: a constant external acceleration

@@ -1,7 +1,8 @@
 // Turbulence driving as an effect (docs/design.md section 4): the stochastic force
 // field of physics/turbulence_forcing.hpp, evaluated at every particle's
-// predicted position beside the density solve, its mass-weighted mean removed
-// in one global node (so the total momentum stays zero to round-off), and
+// predicted position beside the density solve, its impulse-weighted mean
+// removed in one global node (so the total momentum stays zero to round-off
+// with global steps), and
 // added to the acceleration after the force walk. The pattern (OU values,
 // generator) is checkpointed through Effect::state.
 //
@@ -11,11 +12,37 @@
 #include "physics/effect.hpp"
 #include "physics/turbulence_forcing.hpp"
 
+#include <algorithm>
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 namespace physics {
+
+// Subtracts from a_i (the particles of ctx.active) the mean
+// sum w_i a_i / sum w_i with w_i = m_i dt_i / max dt (m_i before the first
+// step, where dt = 0).
+template <int Dim>
+void remove_mean_impulse(const BlockContext<Dim>& ctx, const double* m,
+                         const std::array<double*, 3>& a) {
+    double dt_max = 0;
+    for (const std::uint32_t i : ctx.active)
+        dt_max = std::max(dt_max, ctx.dt_of(i));
+    double weight = 0;
+    std::array<double, 3> impulse{0, 0, 0};
+    for (const std::uint32_t i : ctx.active) {
+        const double w = dt_max > 0 ? m[i] * (ctx.dt_of(i) / dt_max) : m[i];
+        weight += w;
+        for (int d = 0; d < 3; ++d)
+            impulse[d] += w * a[d][i];
+    }
+    for (int d = 0; d < 3; ++d) {
+        const double mean = impulse[d] / weight;
+        for (const std::uint32_t i : ctx.active)
+            a[d][i] -= mean;
+    }
+}
 
 template <int Dim>
 Effect<Dim> turbulence_driving(const ForcingConfig& cfg, const std::array<double, Dim>& box_lower) {
@@ -49,25 +76,18 @@ Effect<Dim> turbulence_driving(const ForcingConfig& cfg, const std::array<double
                            }
                        }});
     // A global node, in particle order: the same bits for any thread count.
+    // The mean is weighted by each particle's impulse m_i dt_i, so the kicks
+    // this force gives add no net momentum. With individual timesteps the node
+    // sees the particles whose step ends now; their steps are powers of two
+    // times one another, so dt_i / dt_max is exact and one level gives the
+    // global scheme's bits (weights m_i).
     e.hooks.push_back({Stage::external_reduce,
                        {{F::mass, F::drive_acceleration}, {}, {F::drive_acceleration}},
                        [](const BlockContext<Dim>& ctx, const FieldView& v) {
-                           const double* m = v.own(F::mass);
-                           double mass = 0;
-                           std::array<double, 3> momentum{0, 0, 0};
-                           std::array<double*, 3> a{};
-                           for (int d = 0; d < 3; ++d)
-                               a[d] = v.write(F::drive_acceleration, d);
-                           for (const std::uint32_t i : ctx.active) {
-                               mass += m[i];
-                               for (int d = 0; d < 3; ++d)
-                                   momentum[d] += m[i] * a[d][i];
-                           }
-                           for (int d = 0; d < 3; ++d) {
-                               const double mean = momentum[d] / mass;
-                               for (const std::uint32_t i : ctx.active)
-                                   a[d][i] -= mean;
-                           }
+                           remove_mean_impulse(ctx, v.own(F::mass),
+                                               {v.write(F::drive_acceleration, 0),
+                                                v.write(F::drive_acceleration, 1),
+                                                v.write(F::drive_acceleration, 2)});
                        }});
     e.force_terms.push_back(
         {{{F::drive_acceleration}, {}, {F::acceleration}}, [](const FieldView& v) {

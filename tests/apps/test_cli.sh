@@ -109,16 +109,16 @@ assert b["particle_updates_global"] == s["particles"] * s["steps"], (b, s["steps
 assert "timestep bins" in {st["stage"] for st in s["timing"]["stages"]}
 PY
 
-# --individual-timesteps: the tube's density L1 against the exact solution
+# --timesteps individual: the tube's density L1 against the exact solution
 # within 10 % of the global-step run's (bound set before the runs), with fewer
 # particle updates, and every energy row at a time all particles share.
 for mode in global individual; do
-  flag=""; [ "$mode" = individual ] && flag="--individual-timesteps"
+  flag="--timesteps $mode"
   "$app" --n 400 --out "$work/steps-$mode" --no-plot --quiet --no-snapshots $flag \
     > "$work/steps-$mode.log" 2>&1 || fail "$mode-step Sod failed: $(cat "$work/steps-$mode.log")"
 done
 grep -q "^individual timesteps: [0-9]* substeps" "$work/steps-individual.log" \
-  || fail "--individual-timesteps printed no substep summary"
+  || fail "--timesteps individual printed no substep summary"
 /usr/bin/python3 - "$work/steps-global/summary.json" "$work/steps-individual/summary.json" <<'PY' \
   || fail "individual timesteps lost the tube's accuracy or saved nothing"
 import json, sys
@@ -128,6 +128,8 @@ assert abs(li - lg) <= 0.1 * lg, (lg, li)
 assert g["particle_updates"] == g["particles"] * g["steps"], g["particle_updates"]
 assert i["particle_updates"] < g["particle_updates"], (i["particle_updates"], g["particle_updates"])
 assert abs(i["t_end"] - g["t_end"]) < 1e-12, (i["t_end"], g["t_end"])
+assert (g["timesteps"], i["timesteps"]) == ("global", "individual"), (g["timesteps"], i["timesteps"])
+assert sum(i["timestep_occupancy"]) == i["particles"], i["timestep_occupancy"]
 PY
 
 # A --trace file that cannot be written is refused at start, before any step.

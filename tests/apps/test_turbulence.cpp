@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -21,8 +22,10 @@ constexpr double mach = 10, cs = 1;
 const double T = turb::turnover_time(mach, cs);
 
 engine::Scene<3> turbulence_scene(std::optional<engine::ResistivitySwitch> resistivity,
-                                  int clean_subcycles = 0) {
+                                  int clean_subcycles = 0, int timestep_levels = 0) {
     engine::Scene<3> scene;
+    scene.numerics.individual_timesteps = timestep_levels > 0; // 0: global steps
+    scene.numerics.timestep_levels = std::max(timestep_levels, 1);
     scene.box = turb::box();
     scene.eos = engine::Isothermal{cs};
     scene.viscosity = engine::ViscosityCD10{};
@@ -38,9 +41,10 @@ engine::Scene<3> turbulence_scene(std::optional<engine::ResistivitySwitch> resis
 }
 
 std::unique_ptr<engine::Simulation<3>> make_run(int n, std::optional<engine::ResistivitySwitch> res,
-                                                double b0 = 1.4142e-5, int clean_subcycles = 0) {
+                                                double b0 = 1.4142e-5, int clean_subcycles = 0,
+                                                int timestep_levels = 0) {
     return std::make_unique<engine::Simulation<3>>(
-        turbulence_scene(res, clean_subcycles),
+        turbulence_scene(res, clean_subcycles, timestep_levels),
         turb::make_lattice(n, 1.2, res ? std::optional<double>(b0) : std::nullopt));
 }
 
@@ -166,6 +170,89 @@ TEST(TurbulenceDriving, SameBitsForOneAndTwoThreads) {
         return out;
     };
     EXPECT_EQ(run_with(1), run_with(2));
+}
+
+// The mean removal weights each particle by its impulse m dt: with steps of
+// 1, 1/2 and 1/4 the kicks it leaves add no momentum (plain mass weights
+// would leave sum m dt a_x = 0.25 here), and equal steps give mass weights.
+TEST(TurbulenceDriving, MeanRemovalBalancesTheKicksOfUnequalSteps) {
+    const std::vector<double> m{1, 1, 2}, step{1, 0.5, 0.25};
+    std::vector<double> ax{1, -1, 0.5}, ay{0, 0, 0}, az{2, 2, 2};
+    const std::vector<std::uint32_t> active{0, 1, 2};
+    physics::BlockContext<3> ctx;
+    ctx.active = active;
+    ctx.step = step.data();
+    physics::remove_mean_impulse(ctx, m.data(), {ax.data(), ay.data(), az.data()});
+    double px = 0, pz = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+        px += m[i] * step[i] * ax[i];
+        pz += m[i] * step[i] * az[i];
+    }
+    EXPECT_NEAR(px, 0, 1e-15);
+    EXPECT_NEAR(pz, 0, 1e-15);
+    EXPECT_NEAR(ax[0] - ax[1], 2, 1e-15); // a shift, not a rescaling
+    ctx.step = nullptr;
+    ctx.dt = 0.1;
+    std::vector<double> bx{1, -1, 0.5};
+    physics::remove_mean_impulse(ctx, m.data(), {bx.data(), ay.data(), az.data()});
+    EXPECT_NEAR(m[0] * bx[0] + m[1] * bx[1] + m[2] * bx[2], 0, 1e-15);
+}
+
+// One timestep level is the global scheme bit for bit, the driving's global
+// node included (it sees every particle, each with weight m exactly).
+TEST(TurbulenceDriving, OneTimestepLevelIsTheGlobalSchemeBitForBit) {
+    auto run = [](int levels) {
+        auto sim = make_run(16, std::nullopt, 0, 0, levels);
+        sim->initialise();
+        for (int s = 0; s < 8; ++s)
+            sim->step(1.0);
+        return sim;
+    };
+    const auto global = run(0), one_level = run(1);
+    ASSERT_EQ(global->time(), one_level->time());
+    for (Field f : {Field::position, Field::velocity, Field::drive_acceleration})
+        for (int d = 0; d < 3; ++d)
+            for (std::size_t i = 0; i < global->particles().size(); ++i)
+                ASSERT_EQ(global->particles().col(f, d)[i], one_level->particles().col(f, d)[i])
+                    << field_name(f) << " of particle " << i;
+}
+
+// With individual timesteps the pair forces act on a and b at different
+// times, so the momentum is no longer conserved to round-off. Phantom's
+// linear momentum error with its individual steps reached 4e-3 of sum m|v|
+// after one turnover time at 32^3 (3e-4 with global steps, measured on this
+// machine): the engine's may be no worse over one turnover at 12^3, where
+// the particles spread over several levels.
+TEST(TurbulenceDriving, IndividualTimestepsKeepTheMomentumWithinPhantomsError) {
+    auto sim = make_run(12, std::nullopt, 0, 0, 31);
+    sim->initialise();
+    double worst = 0;
+    std::size_t substeps = 0;
+    while (sim->time() < T - 1e-12) {
+        sim->step(T - sim->time());
+        ++substeps;
+        if (!sim->synchronised()) continue;
+        const auto& p = sim->particles();
+        double momentum[3] = {0, 0, 0}, scale = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double m = p.col(Field::mass)[i];
+            double speed = 0;
+            for (int d = 0; d < 3; ++d) {
+                momentum[d] += m * p.col(Field::velocity, d)[i];
+                speed += std::pow(p.col(Field::velocity, d)[i], 2);
+            }
+            scale += m * std::sqrt(speed);
+        }
+        worst = std::max(worst, std::hypot(momentum[0], momentum[1], momentum[2]) / scale);
+    }
+    const double updates =
+        sim->stats().particle_updates / static_cast<double>(sim->particles().size());
+    std::printf("driven 12^3 box, individual steps, 1 T: %zu substeps, %.1f updates per particle, "
+                "|sum m v| / sum m|v| at most %.2e\n",
+                substeps, updates, worst);
+    EXPECT_LT(updates, static_cast<double>(substeps)); // the particles did spread over levels
+    EXPECT_LT(worst, 4e-3);
+    EXPECT_GT(sim->diagnostics()["driving_power"], 0);
 }
 
 // The checkpoint holds the pattern itself (OU values, generator, update

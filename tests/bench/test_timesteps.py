@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """bench/timesteps at its smallest: every run reports its bins, individual
-steps never take more updates than global ones, and the report has its table."""
+steps (turbulence from the global run's checkpoint) never take more updates
+than global ones, and the report has its tables."""
 import csv
 import os
 import shutil
@@ -28,6 +29,14 @@ def main():
             fail(f"{r['case']}: global updates {r['updates_global']} != N x steps")
         if not 1.0 <= float(r["update_ratio"]) <= 2 ** 30:
             fail(f"{r['case']}: update ratio {r['update_ratio']}")
+    # Every run also ran with individual steps: fewer or as many updates (the
+    # turbulence at 8^3 may spread little), each particle in one level.
+    for r in rows:
+        if not 0 < float(r["individual_updates"]) <= float(r["updates_global"]):
+            fail(f"{r['case']}: {r['individual_updates']} updates with individual steps, "
+                 f"{r['updates_global']} with global ones")
+        if sum(int(c) for c in r["occupancy"].split()) != int(r["particles"]):
+            fail(f"{r['case']}: the levels do not hold every particle: {r['occupancy']}")
     # The blast has the widest spread of steps: hot shocked gas beside cold.
     if float(rows[2]["update_ratio"]) < 1.5:
         fail(f"sedov: individual steps would save only {rows[2]['update_ratio']}x")

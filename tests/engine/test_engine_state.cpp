@@ -116,7 +116,8 @@ TEST(EngineState, WithoutTheEffectStateTheRunsPart) {
     // gives another kick sequence and another state.
     const auto straight = run_from_start(42, 8);
     auto saved = run_from_start(42, 4)->save_state();
-    saved.effects = {{"random kick.generator", {std::bit_cast<double>(std::uint64_t{7})}}};
+    for (auto& [name, values] : saved.effects)
+        if (name == "random kick.generator") values = {std::bit_cast<double>(std::uint64_t{7})};
     auto second = make(42);
     second->restore_state(saved);
     for (int s = 0; s < 4; ++s)

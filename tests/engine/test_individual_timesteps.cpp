@@ -2,13 +2,15 @@
 // are the global scheme bit for bit; with many, the particles take steps of
 // their own, the substeps update only the particles whose step ends, the
 // results do not depend on the thread count, a restart in the middle of a
-// cycle continues bit for bit, and scenes the scheme cannot run yet are
-// refused by name.
+// cycle continues bit for bit, a checkpoint changes scheme where every
+// particle is at one time, and scenes the scheme cannot run yet are refused
+// by name.
 #include "support/lattice.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -143,6 +145,27 @@ TEST(IndividualTimesteps, ARestartInTheMiddleOfACycleContinuesBitForBit) {
     expect_bitwise_equal(again.particles(), straight->particles(), "restarted mid-cycle");
 }
 
+// At a cycle's end too: the next cycle's first steps come from the limits
+// and the interaction lists, which the restore must give back as they were.
+TEST(IndividualTimesteps, ARestartAtACyclesEndContinuesBitForBit) {
+    const double t1 = 0.015, t2 = 0.03;
+    auto to = [](engine::Simulation<3>& sim, double t) {
+        while (sim.time() < t - 1e-12)
+            sim.step(t - sim.time());
+    };
+    engine::Simulation<3> straight(hot_spot_scene(true), hot_spot(10));
+    straight.initialise();
+    to(straight, t1);
+    const auto state = straight.save_state();
+    to(straight, t2);
+    engine::Simulation<3> again(hot_spot_scene(true), hot_spot(10));
+    again.restore_state(state);
+    EXPECT_TRUE(again.synchronised());
+    to(again, t2);
+    EXPECT_EQ(again.steps(), straight.steps());
+    expect_bitwise_equal(again.particles(), straight.particles(), "restarted at a cycle's end");
+}
+
 // The limiter within a cycle, by hand: particles 0 - 1 - 2 in a chain, the
 // clock at tick 64. Particles 0 and 2 have just ended their steps and taken
 // new ones of 4 and 64 ticks. Particle 1 sleeps on a step of 128 ticks begun
@@ -172,17 +195,68 @@ TEST(IndividualTimesteps, ASleepingNeighbourOfAShortStepIsWoken) {
     EXPECT_EQ(ticks[2], 64);
 }
 
-TEST(IndividualTimesteps, ADrivenSceneIsRefusedNamingTheDriving) {
+// Cleaning subcycles walk every block at once: refused by name.
+TEST(IndividualTimesteps, CleaningSubcyclesAreRefusedByName) {
     engine::Scene<3> scene = hot_spot_scene(true);
-    scene.driving = engine::ForcingConfig{};
+    engine::MhdConfig mhd;
+    mhd.clean_subcycles = 2;
+    scene.mhd = mhd;
+    auto p = hot_spot(10);
+    p.allocate(Field::B);
+    std::fill_n(p.col(Field::B, 2), p.size(), 0.1);
     try {
-        engine::Simulation<3> sim(scene, hot_spot(10));
-        FAIL() << "a driven scene with individual timesteps was accepted";
+        engine::Simulation<3> sim(scene, std::move(p));
+        FAIL() << "cleaning subcycles with individual timesteps were accepted";
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("individual timesteps do not support"),
                   std::string::npos)
             << e.what();
-        EXPECT_NE(std::string(e.what()).find("driving"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("subcycles"), std::string::npos) << e.what();
+    }
+}
+
+// A checkpoint written with global steps goes on with individual ones: with
+// one level, bit for bit as the global run (so nothing the global checkpoint
+// leaves out is read before it is recomputed); with many, to the same time.
+// A checkpoint of individual steps goes on with global ones only where every
+// particle is at the same time.
+TEST(IndividualTimesteps, ACheckpointChangesSchemeWhereEveryParticleIsAtOneTime) {
+    const double t1 = 0.01, t2 = 0.02;
+    engine::Simulation<3> first(hot_spot_scene(false), hot_spot(10));
+    first.initialise();
+    while (first.time() < t1 - 1e-12)
+        first.step(t1 - first.time());
+    const auto state = first.save_state();
+    auto go_on = [&](engine::Simulation<3>& sim) {
+        sim.restore_state(state);
+        while (sim.time() < t2 - 1e-12)
+            sim.step(t2 - sim.time());
+    };
+    engine::Simulation<3> global(hot_spot_scene(false), hot_spot(10)),
+        one_level(hot_spot_scene(true, 1), hot_spot(10)),
+        individual(hot_spot_scene(true), hot_spot(10));
+    go_on(global);
+    go_on(one_level);
+    go_on(individual);
+    EXPECT_EQ(one_level.steps(), global.steps());
+    expect_bitwise_equal(one_level.particles(), global.particles(), "global checkpoint, one level");
+    EXPECT_EQ(individual.time(), global.time());
+    EXPECT_TRUE(individual.synchronised());
+    EXPECT_LT(individual.stats().particle_updates, global.stats().particle_updates);
+    // Back to global steps from the synchronised individual run: accepted.
+    engine::Simulation<3> back(hot_spot_scene(false), hot_spot(10));
+    EXPECT_NO_THROW(back.restore_state(individual.save_state()));
+    // From the middle of a cycle: refused, saying why.
+    engine::Simulation<3> mid(hot_spot_scene(true), hot_spot(10));
+    mid.restore_state(state);
+    while (mid.synchronised() || mid.steps() < first.steps() + 3)
+        mid.step(t2 - mid.time());
+    engine::Simulation<3> refused(hot_spot_scene(false), hot_spot(10));
+    try {
+        refused.restore_state(mid.save_state());
+        FAIL() << "a mid-cycle checkpoint was continued with global steps";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("middle of a cycle"), std::string::npos) << e.what();
     }
 }
 
