@@ -76,6 +76,13 @@ StepPlan<Dim>::set_active(std::span<const char> active, std::span<const double> 
         all_.insert(all_.end(), active_[b].begin(), active_[b].end()); // blocks in particle order
     }
     step_ = step;
+    // A block without active particles runs no density solve: its counts and
+    // flags are this substep's (none), not those of its last active one.
+    std::fill(block_evals_.begin(), block_evals_.end(), 0);
+    std::fill(block_bisections_.begin(), block_bisections_.end(), 0);
+    std::fill(block_h_limited_.begin(), block_h_limited_.end(), 0);
+    std::fill(block_unconverged_.begin(), block_unconverged_.end(), -1);
+    std::fill(block_first_limited_.begin(), block_first_limited_.end(), -1);
     return active_;
 }
 

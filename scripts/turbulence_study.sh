@@ -30,7 +30,7 @@ dirs=()
 for sw in $switches; do
   d="$out/n$n-$sw"
   flags=(--n "$n" --resistivity-switch "$sw" --threads "$threads" --checkpoint-every 10)
-  if [ "$subcycles" != 0 ]; then d="$d-sub$subcycles"; flags+=(--clean-subcycles "$subcycles"); fi
+  if [ "$subcycles" != 0 ]; then d="$d-sub$subcycles"; flags+=(--clean-subcycles "$subcycles" --timesteps global); fi
   dirs+=("$d")
   [ "$sw" = const ] && flags+=(--alpha-b 1)
   reached=0

@@ -107,6 +107,20 @@ void check_common(const CLI::App& app, const CommonOptions& opt) {
                       "with --viscosity-switch const and --conductivity-switch const (it is the "
                       "decay rate of the evolved switches)");
     check_snapshot_count(opt);
+    check_timesteps(app, opt);
+}
+
+void check_timesteps(const CLI::App& app, const CommonOptions& opt) {
+    const CLI::Option* subcycles = app.get_option_no_throw("--clean-subcycles");
+    if (opt.timesteps != "individual" || !subcycles || subcycles->count() == 0 ||
+        subcycles->as<int>() == 0)
+        return;
+    const bool chosen = app.get_option("--timesteps")->count() > 0;
+    throw std::invalid_argument(
+        "--clean-subcycles " + value_of(app, "--clean-subcycles") + " needs --timesteps global" +
+        (chosen ? " (not individual)" : " (individual is this app's default)") +
+        ": the cleaning subcycles walk every particle at once, and individual timesteps update "
+        "only the particles whose step ends");
 }
 
 void check_snapshot_count(const CommonOptions& opt) {

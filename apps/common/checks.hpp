@@ -31,6 +31,8 @@ void refuse_if_set(const CLI::App& app, const std::string& flag, const std::stri
 // min > max, and more snapshots than --max-snapshots.
 void check_common(const CLI::App& app, const CommonOptions& opt);
 void check_snapshot_count(const CommonOptions& opt);
+// --timesteps individual with --clean-subcycles: refused, naming both.
+void check_timesteps(const CLI::App& app, const CommonOptions& opt);
 // The MHD flags, the same way.
 void check_mhd(const CLI::App& app, const MhdOptions& mopt);
 // An app whose MHD is a variant behind --mhd: with it, check_mhd; without it,

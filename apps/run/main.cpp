@@ -101,6 +101,8 @@ int main(int argc, char** argv) {
     CLI::App app{"sph-run: run initial conditions from an HDF5 file in the snapshot layout "
                  "(README.md, 'Your own initial conditions: sph-run')"};
     apps::CommonOptions opt;
+    // Individual steps: a scene read from a file may spread its steps widely.
+    opt.timesteps = "individual";
     opt.t_end = 0.1;
     opt.dt_out = 0.05;
     opt.out = "out/run";

@@ -159,6 +159,12 @@ for app in $mhd_apps; do
   expect_error $app "--clean-subcycles: -1 is not in [0, 1000]" --clean-subcycles -1
 done
 
+# Cleaning subcycles walk every particle at once: not with individual timesteps,
+# whether chosen or an app's default.
+expect_error sph-turbulence "--clean-subcycles 2;;--timesteps global;;this app's default" --clean-subcycles 2
+expect_error sph-orszag-tang "--clean-subcycles 2;;--timesteps global;;not individual" --timesteps individual --clean-subcycles 2
+expect_error sph-sod "--timesteps: adaptive not in {global,individual}" --timesteps adaptive
+
 # App-specific numbers.
 expect_error sph-sod "--gamma;;not a finite number" --gamma inf
 expect_error sph-sod "--gamma;;not a finite number" --gamma nan

@@ -36,7 +36,7 @@ check sph-turbulence --n 8 --mhd off
 for v in const mm97 cd10 tp; do check sph-turbulence --n 8 --viscosity-switch "$v"; done
 for r in const pm05 tp13; do check sph-turbulence --n 8 --resistivity-switch "$r"; done
 check sph-turbulence --n 8 --no-cleaning
-check sph-turbulence --n 8 --clean-subcycles 2
+check sph-turbulence --n 8 --clean-subcycles 2 --timesteps global
 check sph-orszag-tang --n 16 --clean-subcycles 2
 for app in sph-sedov sph-noh; do
   check $app --n 16

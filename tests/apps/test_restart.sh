@@ -27,7 +27,7 @@ cases=(
   "kelvin-helmholtz|sph-kelvin-helmholtz|--n 24 --viscosity-switch tp --conductivity-switch price08"
   "kh-mhd|sph-kelvin-helmholtz|--n 24 --mhd --bx 0.1"
   "turbulence|sph-turbulence|--n 10"
-  "turbulence-subcycled|sph-turbulence|--n 10 --clean-subcycles 3"
+  "turbulence-subcycled|sph-turbulence|--n 10 --clean-subcycles 3 --timesteps global"
   "turbulence-hydro|sph-turbulence|--n 8 --mhd off --viscosity-switch mm97 --drive-update 0.01"
   "sedov-mhd|sph-sedov|--n 12 --mhd"
   "noh|sph-noh|--n 20 --viscosity-switch cd10"

@@ -13,7 +13,7 @@ failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 # The reference runs. Output times cut steps, so both runs use the same ones.
-sod_flags=(--t-end 0.02 --dt-out 0.02 --no-plot --quiet --threads 2)
+sod_flags=(--t-end 0.02 --dt-out 0.02 --no-plot --quiet --threads 2 --timesteps global)
 "$sod" --n 200 "${sod_flags[@]}" --out "$work/sod" > "$work/sod.log" 2>&1 \
   || fail "sph-sod failed: $(cat "$work/sod.log")"
 good="$work/sod/snapshot_0000.hdf5"
