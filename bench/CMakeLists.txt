@@ -15,3 +15,7 @@ add_test(NAME scaling_script
                  ${CMAKE_CURRENT_SOURCE_DIR}/scaling ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${CMAKE_CURRENT_BINARY_DIR}/scaling-smoke)
 set_tests_properties(scaling_script PROPERTIES TIMEOUT 120)
+
+# Substeps of individual timesteps: cost against active share, graph vs barrier.
+add_executable(bench_substeps bench_substeps.cpp)
+target_link_libraries(bench_substeps PRIVATE spmhd_sedov spmhd_engine spmhd_io)

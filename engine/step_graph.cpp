@@ -5,9 +5,11 @@
 #include <tbb/flow_graph.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <sstream>
 
 namespace engine {
@@ -97,9 +99,25 @@ void StepGraph::build(std::vector<Stage> stages, const BlockHalos& halos) {
     }
     for (std::size_t k = 0; k < impl_->nodes.size(); ++k)
         if (impl_->nodes[k] && !has_pred[k]) tbb::flow::make_edge(*impl_->root, *impl_->nodes[k]);
+    // Every declared wait, once, for the runs with inactive blocks.
+    const std::size_t nodes = stages_.size() * blocks_;
+    std::vector<std::vector<std::uint32_t>> out(nodes);
+    for (const NodeEdge& e : edges_)
+        out[e.from_stage * blocks_ + e.from_block].push_back(
+            static_cast<std::uint32_t>(e.to_stage * blocks_ + e.to_block));
+    successor_offset_.assign(nodes + 1, 0);
+    successors_.clear();
+    for (std::size_t k = 0; k < nodes; ++k) {
+        std::sort(out[k].begin(), out[k].end());
+        out[k].erase(std::unique(out[k].begin(), out[k].end()), out[k].end());
+        successors_.insert(successors_.end(), out[k].begin(), out[k].end());
+        successor_offset_[k + 1] = successors_.size();
+    }
+    waiting_ = std::make_unique<std::atomic<int>[]>(nodes);
 }
 
 void StepGraph::run_node(std::size_t stage, std::size_t block) {
+    nodes_run_.fetch_add(1, std::memory_order_relaxed);
     NodeRun& rec = runs_[stage][block];
     rec.start_ns = now_ns() - step_start_ns_;
     if (stages_[stage].global || active_[block]) stages_[stage].run(block);
@@ -107,8 +125,58 @@ void StepGraph::run_node(std::size_t stage, std::size_t block) {
     rec.thread = tbb::this_task_arena::current_thread_index();
 }
 
+void StepGraph::run_active_nodes() {
+    const std::size_t nodes = stages_.size() * blocks_;
+    std::vector<std::uint32_t> ready;
+    for (std::size_t k = 0; k < nodes; ++k)
+        waiting_[k].store(0, std::memory_order_relaxed);
+    for (std::size_t k = 0; k < nodes; ++k)
+        if (k % blocks_ < nodes_of(k / blocks_) && node_active(k))
+            for (std::size_t e = successor_offset_[k]; e < successor_offset_[k + 1]; ++e)
+                if (node_active(successors_[e]))
+                    waiting_[successors_[e]].fetch_add(1, std::memory_order_relaxed);
+    for (std::size_t k = 0; k < nodes; ++k)
+        if (k % blocks_ < nodes_of(k / blocks_) && node_active(k) &&
+            waiting_[k].load(std::memory_order_relaxed) == 0)
+            ready.push_back(static_cast<std::uint32_t>(k));
+    tbb::task_group group;
+    // A node runs, then releases each active successor whose last wait it was.
+    std::function<void(std::uint32_t)> launch = [&](std::uint32_t k) {
+        group.run([&, k] {
+            run_node(k / blocks_, k % blocks_);
+            for (std::size_t e = successor_offset_[k]; e < successor_offset_[k + 1]; ++e) {
+                const std::uint32_t next = successors_[e];
+                if (node_active(next) && waiting_[next].fetch_sub(1, std::memory_order_acq_rel) == 1)
+                    launch(next);
+            }
+        });
+    };
+    for (const std::uint32_t k : ready)
+        launch(k);
+    group.wait();
+}
+
 void StepGraph::run(Schedule schedule) {
     step_start_ns_ = now_ns();
+    nodes_run_.store(0, std::memory_order_relaxed);
+    if (std::find(active_.begin(), active_.end(), 0) != active_.end()) {
+        if (schedule == Schedule::graph) return run_active_nodes();
+        std::vector<std::uint32_t> blocks;
+        for (std::size_t b = 0; b < blocks_; ++b)
+            if (active_[b]) blocks.push_back(static_cast<std::uint32_t>(b));
+        for (std::size_t s = 0; s < stages_.size(); ++s) {
+            if (stages_[s].global) {
+                run_node(s, 0);
+                continue;
+            }
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), 1),
+                              [&](const auto& r) {
+                                  for (std::size_t k = r.begin(); k != r.end(); ++k)
+                                      run_node(s, blocks[k]);
+                              });
+        }
+        return;
+    }
     if (schedule == Schedule::graph) {
         impl_->root->try_put(tbb::flow::continue_msg());
         impl_->graph.wait_for_all();

@@ -26,6 +26,7 @@
 #include "engine/critical_path.hpp"
 #include "engine/fields.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -78,7 +79,14 @@ public:
 
     void build(std::vector<Stage> stages, const BlockHalos& halos);
     // Runs every stage on every active block; records one NodeRun per node.
+    // With some blocks inactive, only the active blocks' nodes (and the
+    // global ones) run: in graph mode they are scheduled by their declared
+    // waits among themselves (every conflict is a direct edge, so a wait
+    // through an inactive node, which changes nothing, can be dropped), in
+    // barrier mode each stage sweeps the active blocks alone.
     void run(Schedule schedule);
+    // How many nodes the last run ran.
+    std::size_t nodes_run() const { return nodes_run_; }
 
     std::size_t stage_count() const { return stages_.size(); }
     std::size_t block_count() const { return blocks_; }
@@ -104,11 +112,17 @@ public:
 
     // Per-block active flags: inactive blocks are skipped by every stage.
     std::vector<char>& active() { return active_; }
+    const std::vector<char>& active() const { return active_; }
 
 private:
     // Each node's duration in the last run (0 for one that did not run).
     std::vector<std::vector<double>> node_seconds() const;
     void run_node(std::size_t stage, std::size_t block);
+    void run_active_nodes(); // graph mode with some blocks inactive
+    bool node_active(std::size_t node) const {
+        const std::size_t stage = node / blocks_;
+        return stages_[stage].global || active_[node % blocks_];
+    }
     std::size_t nodes_of(std::size_t stage) const;
     void derive_edges(const BlockHalos& halos);
 
@@ -120,6 +134,11 @@ private:
     std::size_t wired_edges_ = 0;
     std::vector<std::vector<NodeRun>> runs_;
     std::vector<char> active_;
+    // Each node's successors (node = stage * blocks + block), from edges_.
+    std::vector<std::size_t> successor_offset_;
+    std::vector<std::uint32_t> successors_;
+    std::unique_ptr<std::atomic<int>[]> waiting_; // per node, during run_active_nodes
+    std::atomic<std::size_t> nodes_run_{0};
     std::int64_t step_start_ns_ = 0;
 };
 

@@ -62,4 +62,22 @@ with h5py.File(f"{d}/snapshot_0002.hdf5") as f:
 head = open(f"{d}/energy.csv").readline().strip().split(",")
 assert "psi_energy" not in head and "divb_error_mean" in head, head
 PY
+# --timesteps individual: the plateaus against Brio & Wu's values no worse
+# than 10 % above the global-step run's mean relative error (bound set
+# before the runs; no exact solution to take an L1 against), in fewer
+# particle updates.
+for mode in global individual; do
+  "$app" --timesteps $mode --out "$work/steps-$mode" --quiet --no-plot --no-snapshots \
+    > "$work/steps-$mode.log" 2>&1 || fail "$mode-step Brio-Wu failed: $(cat "$work/steps-$mode.log")"
+done
+/usr/bin/python3 - "$work/steps-global/summary.json" "$work/steps-individual/summary.json" <<'PY' \
+  || fail "individual timesteps lost Brio-Wu's accuracy or saved nothing"
+import json, sys
+g, i = (json.load(open(p)) for p in sys.argv[1:3])
+mean = lambda s: sum(p["relative_error"] for p in s["diagnostics"]["plateaus"]) / len(s["diagnostics"]["plateaus"])
+print(f"Brio-Wu mean plateau error: global {mean(g):.4f}, individual {mean(i):.4f}; "
+      f"updates {g['particle_updates']:.0f} and {i['particle_updates']:.0f}")
+assert mean(i) <= 1.1 * mean(g), (mean(g), mean(i))
+assert i["particle_updates"] < g["particle_updates"], (g["particle_updates"], i["particle_updates"])
+PY
 if [ $failures -eq 0 ]; then echo "test_mhd_cli: all checks passed"; else echo "test_mhd_cli: $failures failures"; exit 1; fi

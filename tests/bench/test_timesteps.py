@@ -17,7 +17,8 @@ def fail(msg):
 def main():
     script, bindir, work = sys.argv[1:4]
     shutil.rmtree(work, ignore_errors=True)
-    subprocess.run(["/usr/bin/python3", script, "--smoke", "--bin", bindir, "--out", work],
+    subprocess.run(["/usr/bin/python3", script, "--smoke", "--apps", "--bin", bindir, "--out",
+                    work],
                    check=True)
     rows = list(csv.DictReader(open(os.path.join(work, "timesteps.csv"))))
     if [r["case"] for r in rows] != ["turbulence", "turbulence", "sedov"]:
@@ -46,7 +47,8 @@ def main():
              f"{rows[2]['updates_global']} with global ones")
     md = open(os.path.join(work, "timesteps.md")).read()
     for text in ("| run | particles |", "fewer updates", "Phantom on this machine",
-                 "## With individual timesteps"):
+                 "## With individual timesteps", "## Each app's default", "| sod | 900 |",
+                 "## A substep's cost against its active particles", "barrier/"):
         if text not in md:
             fail(f"timesteps.md lacks '{text}'")
     if not os.path.getsize(os.path.join(work, "timestep_bins.png")) > 0:

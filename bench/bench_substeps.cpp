@@ -1,0 +1,141 @@
+// What a substep of individual timesteps costs against its share of active
+// particles, graph against barrier mode: the 3D Sedov blast (apps/sedov) with
+// individual steps, run twice side by side, one step each in turn, once per
+// schedule. Both take the same substeps (results are bitwise the same in
+// either schedule), so each substep's two wall times compare like for like.
+// Prints, per band of active particles, the substeps in it, their median wall
+// time in each mode against a global step of every particle (the first
+// substep of each cycle, all particles active), and the ratio barrier / graph;
+// writes every substep to CSV.
+//
+//   bench_substeps --n 32 --t-end 0.05 --threads 2 --csv bench/substeps.csv
+#include "apps/sedov/sedov.hpp"
+#include "io/atomic_file.hpp"
+
+#include <CLI/CLI.hpp>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+namespace {
+
+struct Substep {
+    double active_fraction = 0, block_fraction = 0, graph_s = 0, barrier_s = 0;
+};
+
+engine::Scene<3> blast_scene() {
+    engine::Scene<3> scene;
+    scene.box = apps::sedov::box();
+    scene.eos = engine::Adiabatic{apps::sedov::gamma};
+    scene.conductivity = engine::ConductivityConst{1.0}; // as sph-sedov's defaults
+    scene.numerics.individual_timesteps = true;
+    return scene;
+}
+
+double timed_step(engine::Simulation<3>& sim, double t_end) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.step(t_end - sim.time());
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"bench_substeps: the cost of a substep against its active particles, graph "
+                 "against barrier mode (Sedov 3D, individual timesteps)"};
+    int n = 32, threads = 2;
+    double t_end = 0.05;
+    std::string csv;
+    app.add_option("--n", n, "particles per side")->check(CLI::Range(8, 256))->capture_default_str();
+    app.add_option("--t-end", t_end, "end time")->check(CLI::PositiveNumber)->capture_default_str();
+    app.add_option("--threads", threads, "worker threads")
+        ->check(CLI::Range(1, 4096))
+        ->capture_default_str();
+    app.add_option("--csv", csv, "every substep: active fractions and both wall times");
+    CLI11_PARSE(app, argc, argv);
+
+    tbb::task_arena arena(threads);
+    std::vector<Substep> steps;
+    std::vector<double> full_graph, full_barrier;
+    arena.execute([&] {
+        apps::sedov::SedovConfig cfg;
+        cfg.n = n;
+        engine::Simulation<3> graph(blast_scene(), apps::sedov::make_blast(cfg, 1.2));
+        engine::Simulation<3> barrier(blast_scene(), apps::sedov::make_blast(cfg, 1.2));
+        barrier.set_schedule(engine::Schedule::barrier);
+        graph.initialise();
+        barrier.initialise();
+        const double N = static_cast<double>(graph.particles().size());
+        while (graph.time() < t_end - 1e-12) {
+            const double before = graph.stats().particle_updates;
+            Substep s;
+            // Alternate which runs first, so that neither always finds the caches warm.
+            if (steps.size() % 2 == 0) {
+                s.graph_s = timed_step(graph, t_end);
+                s.barrier_s = timed_step(barrier, t_end);
+            } else {
+                s.barrier_s = timed_step(barrier, t_end);
+                s.graph_s = timed_step(graph, t_end);
+            }
+            s.active_fraction = (graph.stats().particle_updates - before) / N;
+            std::size_t active_blocks = 0;
+            for (const char a : graph.graph().active())
+                active_blocks += a != 0;
+            s.block_fraction =
+                static_cast<double>(active_blocks) / static_cast<double>(graph.graph().block_count());
+            if (s.active_fraction == 1.0) {
+                full_graph.push_back(s.graph_s);
+                full_barrier.push_back(s.barrier_s);
+            }
+            steps.push_back(s);
+        }
+        if (graph.time() != barrier.time() || graph.steps() != barrier.steps())
+            throw std::runtime_error("the two schedules took different substeps");
+    });
+    const double full = median(full_graph), full_b = median(full_barrier);
+    std::printf("Sedov %d^3, individual timesteps, %d threads: %zu substeps; a substep with every "
+                "particle active: %.2f ms graph, %.2f ms barrier\n",
+                n, threads, steps.size(), 1e3 * full, 1e3 * full_b);
+    std::printf("%-22s %8s %12s %10s %10s %10s %10s\n", "active particles", "substeps",
+                "active blocks", "graph", "barrier", "barrier/", "graph vs");
+    std::printf("%-22s %8s %12s %10s %10s %10s %10s\n", "", "", "(median)", "[ms]", "[ms]",
+                "graph", "full step");
+    const double bands[] = {0, 0.01, 0.05, 0.2, 0.5, 1.0, 1.01};
+    for (int k = 0; k + 1 < 7; ++k) {
+        std::vector<double> g, b, blocks;
+        for (const auto& s : steps)
+            if (s.active_fraction >= bands[k] && s.active_fraction < bands[k + 1]) {
+                g.push_back(s.graph_s);
+                b.push_back(s.barrier_s);
+                blocks.push_back(s.block_fraction);
+            }
+        if (g.empty()) continue;
+        char band[32];
+        if (bands[k] == 1.0)
+            std::snprintf(band, sizeof band, "100 %%");
+        else
+            std::snprintf(band, sizeof band, "%g - %g %%", 100 * bands[k], 100 * bands[k + 1]);
+        std::printf("%-22s %8zu %11.0f%% %10.2f %10.2f %10.2f %9.3fx\n", band, g.size(),
+                    100 * median(blocks), 1e3 * median(g), 1e3 * median(b), median(b) / median(g),
+                    median(g) / full);
+    }
+    if (!csv.empty()) {
+        std::ostringstream os;
+        os.precision(12);
+        os << "substep,active_fraction,active_block_fraction,graph_s,barrier_s\n";
+        for (std::size_t k = 0; k < steps.size(); ++k)
+            os << k << "," << steps[k].active_fraction << "," << steps[k].block_fraction << ","
+               << steps[k].graph_s << "," << steps[k].barrier_s << "\n";
+        io::write_text_atomic(csv, os.str());
+    }
+    return 0;
+}
