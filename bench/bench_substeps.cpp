@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
     int n = 32, threads = 2;
     double t_end = 0.05;
     std::string csv;
-    app.add_option("--n", n, "particles per side")->check(CLI::Range(8, 256))->capture_default_str();
+    app.add_option("--n", n, "particles per side")
+        ->check(CLI::Range(8, 256))
+        ->capture_default_str();
     app.add_option("--t-end", t_end, "end time")->check(CLI::PositiveNumber)->capture_default_str();
     app.add_option("--threads", threads, "worker threads")
         ->check(CLI::Range(1, 4096))
@@ -90,8 +92,8 @@ int main(int argc, char** argv) {
             std::size_t active_blocks = 0;
             for (const char a : graph.graph().active())
                 active_blocks += a != 0;
-            s.block_fraction =
-                static_cast<double>(active_blocks) / static_cast<double>(graph.graph().block_count());
+            s.block_fraction = static_cast<double>(active_blocks) /
+                               static_cast<double>(graph.graph().block_count());
             if (s.active_fraction == 1.0) {
                 full_graph.push_back(s.graph_s);
                 full_barrier.push_back(s.barrier_s);
@@ -107,8 +109,8 @@ int main(int argc, char** argv) {
                 n, threads, steps.size(), 1e3 * full, 1e3 * full_b);
     std::printf("%-22s %8s %12s %10s %10s %10s %10s\n", "active particles", "substeps",
                 "active blocks", "graph", "barrier", "barrier/", "graph vs");
-    std::printf("%-22s %8s %12s %10s %10s %10s %10s\n", "", "", "(median)", "[ms]", "[ms]",
-                "graph", "full step");
+    std::printf("%-22s %8s %12s %10s %10s %10s %10s\n", "", "", "(median)", "[ms]", "[ms]", "graph",
+                "full step");
     const double bands[] = {0, 0.01, 0.05, 0.2, 0.5, 1.0, 1.01};
     for (int k = 0; k + 1 < 7; ++k) {
         std::vector<double> g, b, blocks;

@@ -146,7 +146,8 @@ void StepGraph::run_active_nodes() {
             run_node(k / blocks_, k % blocks_);
             for (std::size_t e = successor_offset_[k]; e < successor_offset_[k + 1]; ++e) {
                 const std::uint32_t next = successors_[e];
-                if (node_active(next) && waiting_[next].fetch_sub(1, std::memory_order_acq_rel) == 1)
+                if (node_active(next) &&
+                    waiting_[next].fetch_sub(1, std::memory_order_acq_rel) == 1)
                     launch(next);
             }
         });

@@ -41,7 +41,7 @@ for col in ("problem", "scheme", "resolution", "measure", "error", "wall_seconds
             "stage_density_seconds", "stage_forces_seconds"):
     check(col in rows[0], f"runs.csv has column {col}")
 problems = {r["problem"] for r in rows}
-check(problems == {"sod", "brio-wu", "alfven", "orszag-tang", "kelvin-helmholtz"},
+check(problems == {"sod", "brio-wu", "alfven", "orszag-tang", "kelvin-helmholtz", "sedov"},
       f"every problem measured: {sorted(problems)}")
 for r in rows:
     check(float(r["wall_seconds"]) > 0 and float(r["cpu_seconds"]) > 0 and int(r["steps"]) > 0,
@@ -74,11 +74,20 @@ kh = [r for r in rows if r["problem"] == "kelvin-helmholtz"]
 check(kh and all(abs(json.loads(r["error_parts"])["M_reference"] - 1.0501e-2) < 1e-12 for r in kh),
       "Kelvin-Helmholtz scored against McNally et al.'s M(0.5) = 1.0501e-2")
 check(error("kelvin-helmholtz", "tp/tp", 24) > 0, "Kelvin-Helmholtz tp/tp 24 has an error")
+# Sedov: both timestep schemes measured against the similarity solution, the
+# individual steps within 10 % of the global steps' L1 (the issue's bound) in
+# fewer particle updates.
+for n in (12, 16):
+    g, i = error("sedov", "global", n), error("sedov", "individual", n)
+    check(0 < g and i <= 1.1 * g, f"sedov n={n}: L1 {i:.4g} individual against {g:.4g} global")
+    upd = {r["scheme"]: json.loads(r["error_parts"])["particle_updates"] for r in rows
+           if r["problem"] == "sedov" and int(r["resolution"]) == n}
+    check(upd["individual"] < upd["global"], f"sedov n={n}: fewer updates ({upd})")
 # Brio-Wu's reference is a separate 8x run, not one of the plotted ones.
 check(os.path.isdir(os.path.join(outdir, "runs", "brio-wu-tp13-n1024")), "Brio-Wu 8x reference ran")
 
 md = open(os.path.join(outdir, "accuracy-cost.md")).read()
-for p in ("sod", "brio-wu", "alfven", "orszag-tang", "kelvin-helmholtz"):
+for p in ("sod", "brio-wu", "alfven", "orszag-tang", "kelvin-helmholtz", "sedov"):
     png = os.path.join(outdir, f"accuracy_cost_{p}.png")
     check(os.path.getsize(png) > 10000, f"{png} written")
     check(f"(accuracy_cost_{p}.png)" in md, f"report embeds {p}'s plot")

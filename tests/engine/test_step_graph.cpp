@@ -49,14 +49,14 @@ struct RingGraph {
                           }};
         sum.global = true;
         stages.push_back(std::move(sum));
-        stages.push_back({"b", {Field::pressure}, {Field::density}, {Field::omega},
-                          [this](std::size_t b) {
-                              ++b_runs;
-                              for (std::size_t c : {(b + blocks - 1) % blocks, b, (b + 1) % blocks})
-                                  if (graph.active()[c] && !a_done[c]) ++violations;
-                              if (!sum_done) ++violations;
-                              b_done[b] = 1;
-                          }});
+        stages.push_back(
+            {"b", {Field::pressure}, {Field::density}, {Field::omega}, [this](std::size_t b) {
+                 ++b_runs;
+                 for (std::size_t c : {(b + blocks - 1) % blocks, b, (b + 1) % blocks})
+                     if (graph.active()[c] && !a_done[c]) ++violations;
+                 if (!sum_done) ++violations;
+                 b_done[b] = 1;
+             }});
         graph.build(std::move(stages), halos);
     }
     void reset() {
