@@ -6,7 +6,10 @@
 // Prints, per band of active particles, the substeps in it, their median wall
 // time in each mode against a global step of every particle (the first
 // substep of each cycle, all particles active), and the ratio barrier / graph;
-// writes every substep to CSV.
+// writes every substep to CSV. Then, from the node times of every graph run
+// (engine/critical_path.hpp's replay, with only the waits between nodes that
+// ran), the speedup of the graph's stages that P workers would give, for
+// these individual steps and for global steps of the same blast.
 //
 //   bench_substeps --n 32 --t-end 0.05 --threads 2 --csv bench/substeps.csv
 #include "apps/sedov/sedov.hpp"
@@ -26,12 +29,12 @@ struct Substep {
     double active_fraction = 0, block_fraction = 0, graph_s = 0, barrier_s = 0;
 };
 
-engine::Scene<3> blast_scene() {
+engine::Scene<3> blast_scene(bool individual = true) {
     engine::Scene<3> scene;
     scene.box = apps::sedov::box();
     scene.eos = engine::Adiabatic{apps::sedov::gamma};
     scene.conductivity = engine::ConductivityConst{1.0}; // as sph-sedov's defaults
-    scene.numerics.individual_timesteps = true;
+    scene.numerics.individual_timesteps = individual;
     return scene;
 }
 
@@ -68,6 +71,8 @@ int main(int argc, char** argv) {
     tbb::task_arena arena(threads);
     std::vector<Substep> steps;
     std::vector<double> full_graph, full_barrier;
+    const std::vector<int> workers{1, 2, 4, 8, 16, 32, 64};
+    std::vector<engine::ReplayedSpan> replay_individual, replay_global;
     arena.execute([&] {
         apps::sedov::SedovConfig cfg;
         cfg.n = n;
@@ -102,6 +107,17 @@ int main(int argc, char** argv) {
         }
         if (graph.time() != barrier.time() || graph.steps() != barrier.steps())
             throw std::runtime_error("the two schedules took different substeps");
+        // The replays in runs of their own: they take time inside each step.
+        auto replayed = [&](bool individual) {
+            engine::Simulation<3> sim(blast_scene(individual), apps::sedov::make_blast(cfg, 1.2));
+            sim.replay_schedule_on(workers);
+            sim.initialise();
+            while (sim.time() < t_end - 1e-12)
+                sim.step(t_end - sim.time());
+            return sim.timers().replayed();
+        };
+        replay_individual = replayed(true);
+        replay_global = replayed(false);
     });
     const double full = median(full_graph), full_b = median(full_barrier);
     std::printf("Sedov %d^3, individual timesteps, %d threads: %zu substeps; a substep with every "
@@ -130,6 +146,15 @@ int main(int argc, char** argv) {
                     100 * median(blocks), 1e3 * median(g), 1e3 * median(b), median(b) / median(g),
                     median(g) / full);
     }
+    std::printf("\nSpeedup of the graph's stages on P workers, replayed from this run's node "
+                "times (P = 1: their work):\n%-4s %14s %14s %14s %14s\n",
+                "P", "global graph", "global barrier", "indiv. graph", "indiv. barrier");
+    for (std::size_t k = 0; k < workers.size(); ++k)
+        std::printf("%-4d %14.2f %14.2f %14.2f %14.2f\n", workers[k],
+                    replay_global[0].graph / replay_global[k].graph,
+                    replay_global[0].barrier / replay_global[k].barrier,
+                    replay_individual[0].graph / replay_individual[k].graph,
+                    replay_individual[0].barrier / replay_individual[k].barrier);
     if (!csv.empty()) {
         std::ostringstream os;
         os.precision(12);

@@ -279,7 +279,8 @@ double Simulation<Dim>::substep(double dt_max) {
     run_graph();
     clock_.advance(p_, next_tick_, plan_.particle_dt(), active_mask_);
     if (!clock_.synchronised()) {
-        const auto woken = clock_.limit_and_wake(p_, active_mask_, neighbours_.interactions());
+        const auto woken = clock_.limit_and_wake(p_, plan_.active_particles(), active_mask_,
+                                                 neighbours_.interactions());
         integrator_.shorten(p_, woken.index, woken.old_ticks, clock_.delta());
         stats_.woken += woken.index.size();
     }

@@ -161,6 +161,11 @@ void StepGraph::run(Schedule schedule) {
     step_start_ns_ = now_ns();
     nodes_run_.store(0, std::memory_order_relaxed);
     if (std::find(active_.begin(), active_.end(), 0) != active_.end()) {
+        // A node that does not run has no time in this run (not its last one's).
+        for (std::size_t st = 0; st < stages_.size(); ++st)
+            if (!stages_[st].global)
+                for (std::size_t b = 0; b < blocks_; ++b)
+                    if (!active_[b]) runs_[st][b] = {};
         if (schedule == Schedule::graph) return run_active_nodes();
         std::vector<std::uint32_t> blocks;
         for (std::size_t b = 0; b < blocks_; ++b)
@@ -200,12 +205,23 @@ std::vector<std::vector<double>> StepGraph::node_seconds() const {
     return seconds;
 }
 
+// The waits the last run kept: with inactive blocks, those between nodes that ran.
+std::vector<NodeEdge> StepGraph::edges_run() const {
+    if (std::find(active_.begin(), active_.end(), 0) == active_.end()) return edges_;
+    std::vector<NodeEdge> kept;
+    for (const NodeEdge& e : edges_)
+        if (node_active(e.from_stage * blocks_ + e.from_block) &&
+            node_active(e.to_stage * blocks_ + e.to_block))
+            kept.push_back(e);
+    return kept;
+}
+
 WorkSpan StepGraph::work_and_span() const {
-    return engine::work_and_span(node_seconds(), edges_);
+    return engine::work_and_span(node_seconds(), edges_run());
 }
 
 ReplayedSpan StepGraph::replay(int workers) const {
-    return engine::replay(node_seconds(), edges_, workers);
+    return engine::replay(node_seconds(), edges_run(), workers);
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> StepGraph::predecessors(std::size_t stage,

@@ -117,6 +117,7 @@ public:
 private:
     // Each node's duration in the last run (0 for one that did not run).
     std::vector<std::vector<double>> node_seconds() const;
+    std::vector<NodeEdge> edges_run() const;
     void run_node(std::size_t stage, std::size_t block);
     void run_active_nodes(); // graph mode with some blocks inactive
     bool node_active(std::size_t node) const {

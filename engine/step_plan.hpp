@@ -71,6 +71,9 @@ public:
     // block, in particle order.
     const std::vector<std::vector<std::uint32_t>>& set_active(std::span<const char> active,
                                                               std::span<const double> step);
+    // The particles the last set_active made active, ascending (every one
+    // before any call).
+    std::span<const std::uint32_t> active_particles() const { return all_; }
 
     // After a run: throws NumericalError naming the stage, the particle that
     // carries the bad value, the step and the time.

@@ -2,6 +2,7 @@
 
 #include "engine/checks.hpp"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
@@ -136,44 +137,50 @@ void TimestepHierarchy<Dim>::advance(Particles<Dim>& p, double next, std::span<c
 }
 
 template <int Dim>
-typename TimestepHierarchy<Dim>::Woken
-TimestepHierarchy<Dim>::limit_and_wake(Particles<Dim>& p, const std::vector<char>& active,
-                                       const InteractionLists& lists) const {
+typename TimestepHierarchy<Dim>::Woken TimestepHierarchy<Dim>::limit_and_wake(
+    Particles<Dim>& p, std::span<const std::uint32_t> active_list, const std::vector<char>& active,
+    const InteractionLists& lists) const {
     constexpr double factor = double(1u << TimestepBins::limiter_gap);
-    const std::size_t n = p.size();
     double* begin = p.col(Field::step_begin);
     double* ticks = p.col(Field::step_ticks);
-    const std::vector<double> before(ticks, ticks + n); // Jacobi: read the old, write the new
-    // The earliest end a waking neighbour asks for (the smallest wins: order-free).
-    constexpr double never = std::numeric_limits<double>::infinity();
-    std::vector<std::atomic<double>> wake_at(n);
-    for (auto& w : wake_at)
-        w.store(never, std::memory_order_relaxed);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            if (!active[i]) continue;
-            double shortest = before[i];
-            for (const std::uint32_t j : lists.of(i))
-                shortest = std::min(shortest, before[j]);
-            // A power of two at most 4x the shortest: it still divides the tick.
-            double mine = before[i];
-            while (mine > factor * shortest)
-                mine *= 0.5;
-            ticks[i] = mine;
-            for (const std::uint32_t j : lists.of(i)) {
-                if (active[j] || !(before[j] > factor * mine)) continue;
-                const double end = tick_ + mine;
-                double seen = wake_at[j].load(std::memory_order_relaxed);
-                while (end < seen && !wake_at[j].compare_exchange_weak(seen, end))
-                    ;
-            }
-        }
-    });
+    // Jacobi: every active particle reads its neighbours' steps as they were
+    // (the new ones are written after), so the order does not matter. Only
+    // the active particles and their neighbours are touched: a substep with
+    // few active costs little here.
+    std::vector<double> limited(active_list.size());
+    // The earliest end a waking neighbour asks for, per (neighbour, end): the
+    // smallest wins, so the requests may come in any order.
+    tbb::enumerable_thread_specific<std::vector<std::pair<std::uint32_t, double>>> requests;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, active_list.size(), 256),
+                      [&](const auto& r) {
+                          auto& mine_requests = requests.local();
+                          for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                              const std::uint32_t i = active_list[k];
+                              double shortest = ticks[i];
+                              for (const std::uint32_t j : lists.of(i))
+                                  shortest = std::min(shortest, ticks[j]);
+                              // A power of two at most 4x the shortest: it still divides the tick.
+                              double mine = ticks[i];
+                              while (mine > factor * shortest)
+                                  mine *= 0.5;
+                              limited[k] = mine;
+                              for (const std::uint32_t j : lists.of(i))
+                                  if (!active[j] && ticks[j] > factor * mine)
+                                      mine_requests.emplace_back(j, tick_ + mine);
+                          }
+                      });
+    for (std::size_t k = 0; k < active_list.size(); ++k)
+        ticks[active_list[k]] = limited[k];
+    std::vector<std::pair<std::uint32_t, double>> all;
+    for (const auto& r : requests)
+        all.insert(all.end(), r.begin(), r.end());
+    std::sort(all.begin(), all.end()); // by particle, then end: the first of each is its earliest
     Woken woken;
-    for (std::size_t j = 0; j < n; ++j) {
-        const double end = wake_at[j].load(std::memory_order_relaxed);
-        if (!(end < begin[j] + ticks[j])) continue; // not woken, or ends by then anyway
-        woken.index.push_back(static_cast<std::uint32_t>(j));
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        if (k > 0 && all[k].first == all[k - 1].first) continue;
+        const auto [j, end] = all[k];
+        if (!(end < begin[j] + ticks[j])) continue; // ends by then anyway
+        woken.index.push_back(j);
         woken.old_ticks.push_back(ticks[j]);
         ticks[j] = end - begin[j]; // not a power of two: the next step from `end` is again
     }

@@ -19,7 +19,7 @@
 //   clock.activate(p, next, active, step);        // who is updated, over what
 //   ... drift, the graph on the active particles ...
 //   clock.advance(p, next, limits, active);       // new steps; the clock moves on
-//   auto woken = clock.limit_and_wake(p, active, lists); // within 4x of the neighbours
+//   auto woken = clock.limit_and_wake(p, list, active, lists); // within 4x of the neighbours
 //   integrator.shorten(p, woken.index, woken.old_ticks, clock.delta());
 #pragma once
 
@@ -75,8 +75,9 @@ public:
         std::vector<std::uint32_t> index;
         std::vector<double> old_ticks;
     };
-    Woken limit_and_wake(Particles<Dim>& p, const std::vector<char>& active,
-                         const InteractionLists& lists) const;
+    // active_list: the active particles (ascending), active[i] their flags.
+    Woken limit_and_wake(Particles<Dim>& p, std::span<const std::uint32_t> active_list,
+                         const std::vector<char>& active, const InteractionLists& lists) const;
 
     // {start, tick length, tick}: for checkpoints.
     std::vector<double> save() const { return {start_, tick_length_, tick_}; }

@@ -187,7 +187,8 @@ TEST(IndividualTimesteps, ASleepingNeighbourOfAShortStepIsWoken) {
     const std::vector<std::uint32_t> index{1, 0, 2, 1};
     const std::vector<std::uint32_t> count{1, 2, 1};
     const engine::InteractionLists lists{offset.data(), index.data(), count.data()};
-    const auto woken = clock.limit_and_wake(p, active, lists);
+    const std::vector<std::uint32_t> active_list{0, 2};
+    const auto woken = clock.limit_and_wake(p, active_list, active, lists);
     ASSERT_EQ(woken.index, std::vector<std::uint32_t>{1});
     EXPECT_EQ(woken.old_ticks, std::vector<double>{128});
     EXPECT_EQ(ticks[1], 68);

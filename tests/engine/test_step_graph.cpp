@@ -88,6 +88,20 @@ TEST(StepGraph, OnlyTheActiveBlocksNodesRunInEitherSchedule) {
         arena.execute([&] { g.graph.run(schedule); });
         EXPECT_EQ(g.graph.nodes_run(), 2 * RingGraph::blocks + 1) << name;
         EXPECT_EQ(g.violations, 0) << name;
+        // Back to one active block: the others' nodes have no time in this
+        // run (the timers sum every node's), not their last run's.
+        g.reset();
+        std::fill(g.graph.active().begin(), g.graph.active().end(), 0);
+        g.graph.active()[5] = 1;
+        arena.execute([&] { g.graph.run(schedule); });
+        EXPECT_EQ(g.graph.nodes_run(), 3u) << name;
+        for (std::size_t st : {0u, 2u})
+            for (std::size_t b = 0; b < RingGraph::blocks; ++b) {
+                const auto& r = g.graph.last_runs()[st][b];
+                if (b != 5) {
+                    EXPECT_EQ(r.end_ns - r.start_ns, 0) << name << " block " << b;
+                }
+            }
     }
 }
 
