@@ -206,14 +206,14 @@ std::vector<std::vector<double>> StepGraph::node_seconds() const {
 }
 
 // The waits the last run kept: with inactive blocks, those between nodes that ran.
-std::vector<NodeEdge> StepGraph::edges_run() const {
+const std::vector<NodeEdge>& StepGraph::edges_run() const {
     if (std::find(active_.begin(), active_.end(), 0) == active_.end()) return edges_;
-    std::vector<NodeEdge> kept;
+    edges_kept_.clear();
     for (const NodeEdge& e : edges_)
         if (node_active(e.from_stage * blocks_ + e.from_block) &&
             node_active(e.to_stage * blocks_ + e.to_block))
-            kept.push_back(e);
-    return kept;
+            edges_kept_.push_back(e);
+    return edges_kept_;
 }
 
 WorkSpan StepGraph::work_and_span() const {

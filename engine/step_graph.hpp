@@ -117,7 +117,7 @@ public:
 private:
     // Each node's duration in the last run (0 for one that did not run).
     std::vector<std::vector<double>> node_seconds() const;
-    std::vector<NodeEdge> edges_run() const;
+    const std::vector<NodeEdge>& edges_run() const; // edges_ or edges_kept_
     void run_node(std::size_t stage, std::size_t block);
     void run_active_nodes(); // graph mode with some blocks inactive
     bool node_active(std::size_t node) const {
@@ -132,6 +132,7 @@ private:
     std::vector<Stage> stages_;
     std::size_t blocks_ = 0;
     std::vector<NodeEdge> edges_;
+    mutable std::vector<NodeEdge> edges_kept_; // scratch of edges_run()
     std::size_t wired_edges_ = 0;
     std::vector<std::vector<NodeRun>> runs_;
     std::vector<char> active_;
