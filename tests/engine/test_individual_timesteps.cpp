@@ -1,10 +1,10 @@
 // Individual timesteps (engine/timestep_hierarchy.hpp): with one level they
 // are the global scheme bit for bit; with many, the particles take steps of
 // their own, the substeps update only the particles whose step ends, the
-// results do not depend on the thread count, a restart in the middle of a
-// cycle continues bit for bit, a checkpoint changes scheme where every
-// particle is at one time, and scenes the scheme cannot run yet are refused
-// by name.
+// results do not depend on the thread count or the schedule, a restart in
+// the middle of a cycle or at its end continues bit for bit, a checkpoint
+// changes scheme where every particle is at one time, and scenes the scheme
+// cannot run yet are refused by name.
 #include "support/lattice.hpp"
 
 #include <gtest/gtest.h>
@@ -46,10 +46,12 @@ engine::Particles<3> hot_spot(int n) {
 
 // Runs to t_end; synchronised at the end (t_end is a cycle's end: step()'s cap).
 std::unique_ptr<engine::Simulation<3>> run_to(const engine::Scene<3>& scene, double t_end,
-                                              int threads = 2) {
+                                              int threads = 2,
+                                              engine::Schedule schedule = engine::Schedule::graph) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               static_cast<std::size_t>(threads));
     auto sim = std::make_unique<engine::Simulation<3>>(scene, hot_spot(10));
+    sim->set_schedule(schedule);
     sim->initialise();
     while (sim->time() < t_end - 1e-12)
         sim->step(t_end - sim->time());
@@ -126,6 +128,17 @@ TEST(IndividualTimesteps, SameBitsForOneAndTwoThreads) {
     const auto two = run_to(hot_spot_scene(true), 0.02, 2);
     EXPECT_EQ(one->steps(), two->steps());
     expect_bitwise_equal(one->particles(), two->particles(), "1 against 2 threads");
+}
+
+// Substeps with inactive blocks run only the active nodes, scheduled by
+// their waits (graph) or swept stage by stage (barrier): the same bits.
+TEST(IndividualTimesteps, SameBitsInGraphAndBarrierMode) {
+    const auto graph = run_to(hot_spot_scene(true), 0.02, 2, engine::Schedule::graph);
+    const auto barrier = run_to(hot_spot_scene(true), 0.02, 2, engine::Schedule::barrier);
+    EXPECT_EQ(graph->steps(), barrier->steps());
+    EXPECT_LT(graph->stats().particle_updates,
+              static_cast<double>(graph->particles().size() * graph->steps()));
+    expect_bitwise_equal(graph->particles(), barrier->particles(), "graph against barrier");
 }
 
 TEST(IndividualTimesteps, ARestartInTheMiddleOfACycleContinuesBitForBit) {
