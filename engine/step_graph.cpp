@@ -131,13 +131,12 @@ void StepGraph::run_active_nodes() {
     for (std::size_t k = 0; k < nodes; ++k)
         waiting_[k].store(0, std::memory_order_relaxed);
     for (std::size_t k = 0; k < nodes; ++k)
-        if (k % blocks_ < nodes_of(k / blocks_) && node_active(k))
+        if (node_runs(k))
             for (std::size_t e = successor_offset_[k]; e < successor_offset_[k + 1]; ++e)
                 if (node_active(successors_[e]))
                     waiting_[successors_[e]].fetch_add(1, std::memory_order_relaxed);
     for (std::size_t k = 0; k < nodes; ++k)
-        if (k % blocks_ < nodes_of(k / blocks_) && node_active(k) &&
-            waiting_[k].load(std::memory_order_relaxed) == 0)
+        if (node_runs(k) && waiting_[k].load(std::memory_order_relaxed) == 0)
             ready.push_back(static_cast<std::uint32_t>(k));
     tbb::task_group group;
     // A node runs, then releases each active successor whose last wait it was.
@@ -160,7 +159,7 @@ void StepGraph::run_active_nodes() {
 void StepGraph::run(Schedule schedule) {
     step_start_ns_ = now_ns();
     nodes_run_.store(0, std::memory_order_relaxed);
-    if (std::find(active_.begin(), active_.end(), 0) != active_.end()) {
+    if (!all_active()) {
         // A node that does not run has no time in this run (not its last one's).
         for (std::size_t st = 0; st < stages_.size(); ++st)
             if (!stages_[st].global)
@@ -207,7 +206,7 @@ std::vector<std::vector<double>> StepGraph::node_seconds() const {
 
 // The waits the last run kept: with inactive blocks, those between nodes that ran.
 const std::vector<NodeEdge>& StepGraph::edges_run() const {
-    if (std::find(active_.begin(), active_.end(), 0) == active_.end()) return edges_;
+    if (all_active()) return edges_;
     edges_kept_.clear();
     for (const NodeEdge& e : edges_)
         if (node_active(e.from_stage * blocks_ + e.from_block) &&

@@ -26,6 +26,7 @@
 #include "engine/critical_path.hpp"
 #include "engine/fields.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -123,6 +124,13 @@ private:
     bool node_active(std::size_t node) const {
         const std::size_t stage = node / blocks_;
         return stages_[stage].global || active_[node % blocks_];
+    }
+    // A node that exists (a global stage has one) and runs this time.
+    bool node_runs(std::size_t node) const {
+        return node % blocks_ < nodes_of(node / blocks_) && node_active(node);
+    }
+    bool all_active() const {
+        return std::find(active_.begin(), active_.end(), 0) == active_.end();
     }
     std::size_t nodes_of(std::size_t stage) const;
     void derive_edges(const BlockHalos& halos);
