@@ -27,6 +27,17 @@ namespace {
 
 struct Substep {
     double active_fraction = 0, block_fraction = 0, graph_s = 0, barrier_s = 0;
+    // Graph mode's substep by part: outside the graph and the graph's own wall.
+    double drift_s = 0, check_s = 0, clock_s = 0, rebuild_s = 0, stages_s = 0;
+};
+
+// The parts of a substep outside the graph (engine::Simulation's phases).
+struct Parts {
+    double drift, check, clock, rebuild, stages;
+    explicit Parts(const engine::StageTimers& t)
+        : drift(t.phase_wall("drift")), check(t.phase_wall("neighbour check")),
+          clock(t.phase_wall("timestep clock")), rebuild(t.phase_wall("neighbours")),
+          stages(t.wall()) {}
 };
 
 engine::Scene<3> blast_scene(bool individual = true) {
@@ -84,6 +95,7 @@ int main(int argc, char** argv) {
         const double N = static_cast<double>(graph.particles().size());
         while (graph.time() < t_end - 1e-12) {
             const double before = graph.stats().particle_updates;
+            const Parts parts_before(graph.timers());
             Substep s;
             // Alternate which runs first, so that neither always finds the caches warm.
             if (steps.size() % 2 == 0) {
@@ -94,6 +106,12 @@ int main(int argc, char** argv) {
                 s.graph_s = timed_step(graph, t_end);
             }
             s.active_fraction = (graph.stats().particle_updates - before) / N;
+            const Parts parts_after(graph.timers());
+            s.drift_s = parts_after.drift - parts_before.drift;
+            s.check_s = parts_after.check - parts_before.check;
+            s.clock_s = parts_after.clock - parts_before.clock;
+            s.rebuild_s = parts_after.rebuild - parts_before.rebuild;
+            s.stages_s = parts_after.stages - parts_before.stages;
             std::size_t active_blocks = 0;
             for (const char a : graph.graph().active())
                 active_blocks += a != 0;
@@ -146,6 +164,30 @@ int main(int argc, char** argv) {
                     100 * median(blocks), 1e3 * median(g), 1e3 * median(b), median(b) / median(g),
                     median(g) / full);
     }
+    std::printf("\nWhere a graph-mode substep's time goes, median per band over the substeps "
+                "without a neighbour rebuild [ms]:\n%-22s %8s %10s %10s %10s %10s %10s\n",
+                "active particles", "substeps", "drift", "nb check", "clock", "stages", "other");
+    for (int k = 0; k + 1 < 7; ++k) {
+        std::vector<double> drift, check, clock, stages, other;
+        for (const auto& s : steps)
+            if (s.active_fraction >= bands[k] && s.active_fraction < bands[k + 1] &&
+                s.rebuild_s == 0) {
+                drift.push_back(s.drift_s);
+                check.push_back(s.check_s);
+                clock.push_back(s.clock_s);
+                stages.push_back(s.stages_s);
+                other.push_back(s.graph_s - s.drift_s - s.check_s - s.clock_s - s.stages_s);
+            }
+        if (drift.empty()) continue;
+        char band[32];
+        if (bands[k] == 1.0)
+            std::snprintf(band, sizeof band, "100 %%");
+        else
+            std::snprintf(band, sizeof band, "%g - %g %%", 100 * bands[k], 100 * bands[k + 1]);
+        std::printf("%-22s %8zu %10.3f %10.3f %10.3f %10.3f %10.3f\n", band, drift.size(),
+                    1e3 * median(drift), 1e3 * median(check), 1e3 * median(clock),
+                    1e3 * median(stages), 1e3 * median(other));
+    }
     std::printf("\nSpeedup of the graph's stages on P workers, replayed from this run's node "
                 "times (P = 1: their work):\n%-4s %14s %14s %14s %14s\n",
                 "P", "global graph", "global barrier", "indiv. graph", "indiv. barrier");
@@ -158,10 +200,14 @@ int main(int argc, char** argv) {
     if (!csv.empty()) {
         std::ostringstream os;
         os.precision(12);
-        os << "substep,active_fraction,active_block_fraction,graph_s,barrier_s\n";
-        for (std::size_t k = 0; k < steps.size(); ++k)
-            os << k << "," << steps[k].active_fraction << "," << steps[k].block_fraction << ","
-               << steps[k].graph_s << "," << steps[k].barrier_s << "\n";
+        os << "substep,active_fraction,active_block_fraction,graph_s,barrier_s,drift_s,"
+              "neighbour_check_s,clock_s,rebuild_s,stages_s\n";
+        for (std::size_t k = 0; k < steps.size(); ++k) {
+            const auto& s = steps[k];
+            os << k << "," << s.active_fraction << "," << s.block_fraction << "," << s.graph_s
+               << "," << s.barrier_s << "," << s.drift_s << "," << s.check_s << "," << s.clock_s
+               << "," << s.rebuild_s << "," << s.stages_s << "\n";
+        }
         io::write_text_atomic(csv, os.str());
     }
     return 0;

@@ -139,6 +139,7 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
         clock_.restore(saved_clock
                            ? require(s.effects, "timestep hierarchy.clock", 3, "timestep state")
                            : std::vector<double>{s.time, 0, 0});
+    if (individual_) clock_.index_blocks(p_, block_size());
     std::vector<std::string> names;
     std::vector<double> values;
     for (const auto& [name, v] : s.diagnostics) {

@@ -147,7 +147,13 @@ void Simulation<Dim>::rebuild_neighbours() {
         stats_.graph += seconds_since(tg);
     }
     ++stats_.rebuilds;
-    if (in_substep_) activate(); // the store was sorted: the active set moved
+    if (individual_) clock_.index_blocks(p_, block_size()); // particles changed blocks
+    if (in_substep_) { // the store was sorted: the active set moved
+        std::fill(active_mask_.begin(), active_mask_.end(), 0);
+        for (auto& list : active_per_block_)
+            list.clear();
+        activate();
+    }
     timers_.record_phase_event("neighbours", steps_, t0);
     timers_.add_phase("neighbours", seconds_since(t0));
 }
@@ -242,18 +248,29 @@ void Simulation<Dim>::initialise() {
 
 template <int Dim>
 void Simulation<Dim>::activate() {
-    clock_.activate(p_, next_tick_, active_mask_, own_step_);
-    const auto& per_block = plan_.set_active(active_mask_, own_step_);
+    clock_.activate(p_, next_tick_, active_per_block_, active_mask_, own_step_);
+    plan_.set_active(active_per_block_, own_step_);
     active_count_ = 0;
-    for (std::size_t b = 0; b < per_block.size(); ++b) {
-        graph_.active()[b] = !per_block[b].empty();
-        active_count_ += per_block[b].size();
+    active_blocks_.clear();
+    for (std::size_t b = 0; b < active_per_block_.size(); ++b) {
+        graph_.active()[b] = !active_per_block_[b].empty();
+        active_count_ += active_per_block_[b].size();
+        if (graph_.active()[b]) active_blocks_.push_back(static_cast<std::uint32_t>(b));
     }
+}
+
+template <int Dim>
+void Simulation<Dim>::check_neighbours() {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool valid = neighbours_.valid(p_);
+    timers_.add_phase("neighbour check", seconds_since(t0));
+    if (!valid) rebuild_neighbours();
 }
 
 // One substep of the individual timesteps (engine/timestep_hierarchy.hpp).
 template <int Dim>
 double Simulation<Dim>::substep(double dt_max) {
+    const auto tn = std::chrono::steady_clock::now();
     if (clock_.synchronised()) {
         const BlockLayout layout{neighbours_.block_size(), &neighbours_.halos()};
         const auto bins =
@@ -262,7 +279,8 @@ double Simulation<Dim>::substep(double dt_max) {
                            dt_max, scene_.numerics.timestep_levels);
     }
     const double now = clock_.tick();
-    next_tick_ = clock_.next_tick(p_);
+    next_tick_ = clock_.next_tick();
+    timers_.add_phase("timestep clock", seconds_since(tn));
     dt_ = (next_tick_ - now) * clock_.delta();
     const auto t0 = std::chrono::steady_clock::now();
     if (const auto bad = integrator_.open_and_drift(
@@ -274,16 +292,28 @@ double Simulation<Dim>::substep(double dt_max) {
     timers_.record_phase_event("drift", steps_, t0);
     timers_.add_phase("drift", seconds_since(t0));
     in_substep_ = true;
-    if (!neighbours_.valid(p_)) rebuild_neighbours();
+    check_neighbours();
+    auto tc = std::chrono::steady_clock::now();
     activate();
+    timers_.add_phase("timestep clock", seconds_since(tc));
     run_graph();
-    clock_.advance(p_, next_tick_, plan_.particle_dt(), active_mask_);
+    tc = std::chrono::steady_clock::now();
+    clock_.advance(p_, next_tick_, plan_.particle_dt(), plan_.active_particles());
     if (!clock_.synchronised()) {
         const auto woken = clock_.limit_and_wake(p_, plan_.active_particles(), active_mask_,
                                                  neighbours_.interactions());
         integrator_.shorten(p_, woken.index, woken.old_ticks, clock_.delta());
         stats_.woken += woken.index.size();
+        // The blocks whose steps changed: the active ones and the woken's.
+        changed_blocks_ = active_blocks_;
+        for (const std::uint32_t j : woken.index)
+            changed_blocks_.push_back(static_cast<std::uint32_t>(j / block_size()));
+        std::sort(changed_blocks_.begin(), changed_blocks_.end());
+        changed_blocks_.erase(std::unique(changed_blocks_.begin(), changed_blocks_.end()),
+                              changed_blocks_.end());
+        clock_.reindex_blocks(p_, changed_blocks_);
     }
+    timers_.add_phase("timestep clock", seconds_since(tc));
     in_substep_ = false;
     stats_.particle_updates += static_cast<double>(active_count_);
     if (clock_.synchronised()) { // the next cycle begins from every particle's limit
@@ -321,7 +351,7 @@ double Simulation<Dim>::step(double dt_max) {
     }
     timers_.record_phase_event("drift", steps_, t0);
     timers_.add_phase("drift", seconds_since(t0));
-    if (!neighbours_.valid(p_)) rebuild_neighbours();
+    check_neighbours();
     run_graph();
     stats_.particle_updates += static_cast<double>(p_.size());
     time_ += dt_;

@@ -117,6 +117,7 @@ private:
     void allocate();
     void refresh_columns();
     void rebuild_neighbours();
+    void check_neighbours(); // the validity test, timed; a rebuild where it fails
     void run_graph();
     void update_bins();
     double substep(double dt_max);
@@ -145,6 +146,8 @@ private:
     bool in_substep_ = false;
     std::vector<char> active_mask_;
     std::vector<double> own_step_;
+    std::vector<std::vector<std::uint32_t>> active_per_block_;
+    std::vector<std::uint32_t> active_blocks_, changed_blocks_; // ascending
     std::size_t active_count_ = 0;
     double dt_ = 0, dt_next_ = 0, time_ = 0;
     std::size_t steps_ = 0;

@@ -65,14 +65,15 @@ void StepPlan<Dim>::set_blocks(std::size_t blocks, std::size_t block_size, std::
 }
 
 template <int Dim>
-const std::vector<std::vector<std::uint32_t>>&
-StepPlan<Dim>::set_active(std::span<const char> active, std::span<const double> step) {
+void StepPlan<Dim>::set_active(const std::vector<std::vector<std::uint32_t>>& per_block,
+                               std::span<const double> step) {
+    if (per_block.size() != active_.size())
+        throw std::logic_error("set_active: " + std::to_string(per_block.size()) +
+                               " blocks of active particles for " + std::to_string(active_.size()) +
+                               " blocks");
     all_.clear();
     for (std::size_t b = 0; b < active_.size(); ++b) {
-        active_[b].clear();
-        const std::size_t last = std::min(active.size(), (b + 1) * block_size_);
-        for (std::size_t i = b * block_size_; i < last; ++i)
-            if (active[i]) active_[b].push_back(static_cast<std::uint32_t>(i));
+        active_[b] = per_block[b];
         all_.insert(all_.end(), active_[b].begin(), active_[b].end()); // blocks in particle order
     }
     step_ = step;
@@ -83,7 +84,6 @@ StepPlan<Dim>::set_active(std::span<const char> active, std::span<const double> 
     std::fill(block_h_limited_.begin(), block_h_limited_.end(), 0);
     std::fill(block_unconverged_.begin(), block_unconverged_.end(), -1);
     std::fill(block_first_limited_.begin(), block_first_limited_.end(), -1);
-    return active_;
 }
 
 template <int Dim>

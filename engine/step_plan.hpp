@@ -63,14 +63,14 @@ public:
     void prepare();
     // Per-block active particles: every particle of the block.
     void set_blocks(std::size_t blocks, std::size_t block_size, std::size_t n);
-    // Individual timesteps: only the particles with active[i] != 0 are
-    // updated, each over its own step[i] (engine/timestep_hierarchy.hpp);
-    // blocks left without one do nothing. Returns the active particles per
-    // block. step must stay valid until the next call. A global node (an
-    // external_reduce or reduce hook) then sees the active particles of every
-    // block, in particle order.
-    const std::vector<std::vector<std::uint32_t>>& set_active(std::span<const char> active,
-                                                              std::span<const double> step);
+    // Individual timesteps: only the particles in per_block[b] (ascending,
+    // each in block b) are updated, each over its own step[i] (engine/
+    // timestep_hierarchy.hpp); blocks left without one do nothing. step must
+    // stay valid until the next call. A global node (an external_reduce or
+    // reduce hook) then sees the active particles of every block, in
+    // particle order.
+    void set_active(const std::vector<std::vector<std::uint32_t>>& per_block,
+                    std::span<const double> step);
     // The particles the last set_active made active, ascending (every one
     // before any call).
     std::span<const std::uint32_t> active_particles() const { return all_; }

@@ -69,40 +69,71 @@ void TimestepHierarchy<Dim>::begin_cycle(Particles<Dim>& p, const TimestepBins& 
         ticks[i] = std::ldexp(1.0, level[i]);
         begin[i] = 0;
     }
+    index_blocks(p, blocks.size);
 }
 
 template <int Dim>
-double TimestepHierarchy<Dim>::next_tick(const Particles<Dim>& p) const {
+double TimestepHierarchy<Dim>::block_end(const Particles<Dim>& p, std::size_t b) const {
     const double* begin = p.col(Field::step_begin);
     const double* ticks = p.col(Field::step_ticks);
-    return tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, p.size(), grain), cycle_ticks,
-        [&](const auto& r, double m) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i)
-                m = std::min(m, begin[i] + ticks[i]);
-            return m;
-        },
-        [](double a, double b) { return std::min(a, b); });
+    const std::size_t i1 = std::min(p.size(), (b + 1) * block_size_);
+    double m = cycle_ticks;
+    for (std::size_t i = b * block_size_; i < i1; ++i)
+        m = std::min(m, begin[i] + ticks[i]);
+    return m;
+}
+
+template <int Dim>
+void TimestepHierarchy<Dim>::index_blocks(const Particles<Dim>& p, std::size_t block_size) {
+    block_size_ = block_size;
+    block_end_.resize((p.size() + block_size - 1) / block_size);
+    tbb::parallel_for(std::size_t(0), block_end_.size(),
+                      [&](std::size_t b) { block_end_[b] = block_end(p, b); });
+}
+
+template <int Dim>
+void TimestepHierarchy<Dim>::reindex_blocks(const Particles<Dim>& p,
+                                            std::span<const std::uint32_t> blocks) {
+    tbb::parallel_for(std::size_t(0), blocks.size(),
+                      [&](std::size_t k) { block_end_[blocks[k]] = block_end(p, blocks[k]); });
+}
+
+template <int Dim>
+double TimestepHierarchy<Dim>::next_tick() const {
+    double m = cycle_ticks;
+    for (const double e : block_end_)
+        m = std::min(m, e);
+    return m;
 }
 
 template <int Dim>
 void TimestepHierarchy<Dim>::activate(const Particles<Dim>& p, double next,
+                                      std::vector<std::vector<std::uint32_t>>& per_block,
                                       std::vector<char>& active, std::vector<double>& step) const {
     const double* begin = p.col(Field::step_begin);
     const double* ticks = p.col(Field::step_ticks);
-    active.resize(p.size());
-    step.resize(p.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p.size(), grain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            active[i] = begin[i] + ticks[i] == next;
-            step[i] = ticks[i] * tick_length_;
-        }
+    if (active.size() != p.size()) active.assign(p.size(), 0);
+    if (step.size() != p.size()) step.resize(p.size());
+    per_block.resize(block_end_.size());
+    tbb::parallel_for(std::size_t(0), block_end_.size(), [&](std::size_t b) {
+        auto& list = per_block[b];
+        for (const std::uint32_t i : list)
+            active[i] = 0;
+        list.clear();
+        if (block_end_[b] != next) return;
+        const std::size_t i1 = std::min(p.size(), (b + 1) * block_size_);
+        for (std::size_t i = b * block_size_; i < i1; ++i)
+            if (begin[i] + ticks[i] == next) {
+                list.push_back(static_cast<std::uint32_t>(i));
+                active[i] = 1;
+                step[i] = ticks[i] * tick_length_;
+            }
     });
 }
 
 template <int Dim>
 void TimestepHierarchy<Dim>::advance(Particles<Dim>& p, double next, std::span<const double> limits,
-                                     const std::vector<char>& active) {
+                                     std::span<const std::uint32_t> active_list) {
     double* begin = p.col(Field::step_begin);
     double* ticks = p.col(Field::step_ticks);
     if (next >= cycle_ticks) { // everyone ends here: the next cycle bins them afresh
@@ -111,28 +142,32 @@ void TimestepHierarchy<Dim>::advance(Particles<Dim>& p, double next, std::span<c
         return;
     }
     const double aligned = alignment(next);
-    std::vector<char> too_short(p.size(), 0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p.size(), grain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            if (!active[i]) continue;
-            const double allowed = ticks_within(limits[i], tick_length_);
-            if (allowed == 0) too_short[i] = 1;
-            // A woken step may not be a power of two; the next one is again.
-            double rise = 1;
-            while (2 * rise <= 2 * ticks[i])
-                rise *= 2;
-            ticks[i] = std::max(1.0, std::min({allowed, rise, aligned}));
-            begin[i] = next;
-        }
-    });
-    if (const auto it = std::find(too_short.begin(), too_short.end(), 1); it != too_short.end())
-        throw NumericalError(
-            "particle id " +
-            std::to_string(p.ids()[static_cast<std::size_t>(it - too_short.begin())]) +
-            " needs a step of " +
-            std::to_string(limits[static_cast<std::size_t>(it - too_short.begin())]) +
-            ", below one tick (" + std::to_string(tick_length_) +
-            ") of the cycle that began at t = " + std::to_string(start_));
+    // The first active particle (store order) whose limit is below one tick.
+    const std::size_t none = active_list.size();
+    const std::size_t first_short = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, active_list.size(), grain), none,
+        [&](const auto& r, std::size_t first) {
+            for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                const std::uint32_t i = active_list[k];
+                const double allowed = ticks_within(limits[i], tick_length_);
+                if (allowed == 0) first = std::min(first, k);
+                // A woken step may not be a power of two; the next one is again.
+                double rise = 1;
+                while (2 * rise <= 2 * ticks[i])
+                    rise *= 2;
+                ticks[i] = std::max(1.0, std::min({allowed, rise, aligned}));
+                begin[i] = next;
+            }
+            return first;
+        },
+        [](std::size_t a, std::size_t b) { return std::min(a, b); });
+    if (first_short != none) {
+        const std::uint32_t i = active_list[first_short];
+        throw NumericalError("particle id " + std::to_string(p.ids()[i]) + " needs a step of " +
+                             std::to_string(limits[i]) + ", below one tick (" +
+                             std::to_string(tick_length_) +
+                             ") of the cycle that began at t = " + std::to_string(start_));
+    }
     tick_ = next;
 }
 

@@ -15,12 +15,16 @@
 // global scheme, bit for bit.
 //
 //   clock.begin_cycle(p, bins, dt, lists, layout, t, dt_max, levels); // when synchronised()
-//   const double next = clock.next_tick(p);
-//   clock.activate(p, next, active, step);        // who is updated, over what
+//   const double next = clock.next_tick();
+//   clock.activate(p, next, per_block, active, step); // who is updated, over what
 //   ... drift, the graph on the active particles ...
-//   clock.advance(p, next, limits, active);       // new steps; the clock moves on
+//   clock.advance(p, next, limits, list);         // new steps; the clock moves on
 //   auto woken = clock.limit_and_wake(p, list, active, lists); // within 4x of the neighbours
 //   integrator.shorten(p, woken.index, woken.old_ticks, clock.delta());
+//   clock.reindex_blocks(p, changed);              // the blocks whose steps changed
+//
+// A substep with few active particles costs little here: the clock keeps
+// each block's earliest step end, so it reads only the blocks that end next.
 #pragma once
 
 #include "engine/particles.hpp"
@@ -50,16 +54,26 @@ public:
     void begin_cycle(Particles<Dim>& p, const TimestepBins& bins, std::span<const double> dt,
                      const InteractionLists& lists, const BlockLayout& blocks, double t,
                      double dt_max, int levels);
-    // The tick at which the next step ends.
-    double next_tick(const Particles<Dim>& p) const;
-    // active[i]: particle i's step ends at `next`; step[i]: its length in seconds.
-    void activate(const Particles<Dim>& p, double next, std::vector<char>& active,
+    // The tick at which the next step ends (from each block's earliest end:
+    // no sweep over the particles).
+    double next_tick() const;
+    // The particles whose step ends at `next`, per block of `block_size`
+    // (ascending), found from the blocks' earliest ends: only those blocks'
+    // particles are read. active[i] is 1 exactly for them (the last call's
+    // are cleared through `per_block`, which holds them); step[i] their
+    // steps in seconds (the others' entries are left as they were).
+    void activate(const Particles<Dim>& p, double next,
+                  std::vector<std::vector<std::uint32_t>>& per_block, std::vector<char>& active,
                   std::vector<double>& step) const;
     // After the active particles' forces: their next steps from their
     // limits (seconds, store order), and the clock at `next`. Throws
     // NumericalError when a limit falls below one tick.
     void advance(Particles<Dim>& p, double next, std::span<const double> limits,
-                 const std::vector<char>& active);
+                 std::span<const std::uint32_t> active_list);
+    // The earliest step end of each block, after steps changed: every block
+    // (after a sort of the store, or a restore), or the listed ones.
+    void index_blocks(const Particles<Dim>& p, std::size_t block_size);
+    void reindex_blocks(const Particles<Dim>& p, std::span<const std::uint32_t> blocks);
 
     // Within a cycle, after advance() at a tick that is not the cycle's end:
     // each active particle's new step is cut to at most 4x its neighbours'
@@ -84,7 +98,10 @@ public:
     void restore(const std::vector<double>& s);
 
 private:
+    double block_end(const Particles<Dim>& p, std::size_t b) const;
     double start_ = 0, tick_length_ = 0, tick_ = 0;
+    std::size_t block_size_ = 0;
+    std::vector<double> block_end_; // per block: the earliest begin + ticks in it
 };
 
 extern template class TimestepHierarchy<1>;
