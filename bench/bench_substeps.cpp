@@ -29,6 +29,12 @@ struct Substep {
     double active_fraction = 0, block_fraction = 0, graph_s = 0, barrier_s = 0;
     // Graph mode's substep by part: outside the graph and the graph's own wall.
     double drift_s = 0, check_s = 0, clock_s = 0, rebuild_s = 0, stages_s = 0;
+    double drifted_fraction = 0; // of the blocks
+};
+
+struct EagerSubstep {
+    double active_fraction = 0, wall_s = 0, drift_s = 0, other_s = 0;
+    bool rebuilt = false;
 };
 
 // The parts of a substep outside the graph (engine::Simulation's phases).
@@ -40,12 +46,13 @@ struct Parts {
           stages(t.wall()) {}
 };
 
-engine::Scene<3> blast_scene(bool individual = true) {
+engine::Scene<3> blast_scene(bool individual = true, bool lazy = true) {
     engine::Scene<3> scene;
     scene.box = apps::sedov::box();
     scene.eos = engine::Adiabatic{apps::sedov::gamma};
     scene.conductivity = engine::ConductivityConst{1.0}; // as sph-sedov's defaults
     scene.numerics.individual_timesteps = individual;
+    scene.numerics.lazy_drift = lazy;
     return scene;
 }
 
@@ -82,6 +89,7 @@ int main(int argc, char** argv) {
     tbb::task_arena arena(threads);
     std::vector<Substep> steps;
     std::vector<double> full_graph, full_barrier;
+    std::vector<EagerSubstep> eager_steps;
     const std::vector<int> workers{1, 2, 4, 8, 16, 32, 64};
     std::vector<engine::ReplayedSpan> replay_individual, replay_global;
     arena.execute([&] {
@@ -90,20 +98,47 @@ int main(int argc, char** argv) {
         engine::Simulation<3> graph(blast_scene(), apps::sedov::make_blast(cfg, 1.2));
         engine::Simulation<3> barrier(blast_scene(), apps::sedov::make_blast(cfg, 1.2));
         barrier.set_schedule(engine::Schedule::barrier);
+        // Every block drifted at every substep: what drifting on demand saves.
+        engine::Simulation<3> eager(blast_scene(true, false), apps::sedov::make_blast(cfg, 1.2));
         graph.initialise();
         barrier.initialise();
+        eager.initialise();
         const double N = static_cast<double>(graph.particles().size());
         while (graph.time() < t_end - 1e-12) {
             const double before = graph.stats().particle_updates;
+            const double drifted_before = graph.stats().blocks_drifted;
             const Parts parts_before(graph.timers());
             Substep s;
-            // Alternate which runs first, so that neither always finds the caches warm.
-            if (steps.size() % 2 == 0) {
+            auto eager_step = [&] {
+                if (eager.time() >= t_end - 1e-12) return;
+                const double eager_before = eager.stats().particle_updates;
+                const Parts eager_parts(eager.timers());
+                EagerSubstep e;
+                e.wall_s = timed_step(eager, t_end);
+                e.active_fraction = (eager.stats().particle_updates - eager_before) / N;
+                const Parts after(eager.timers());
+                e.drift_s = after.drift - eager_parts.drift;
+                e.other_s = e.wall_s - e.drift_s - (after.rebuild - eager_parts.rebuild);
+                e.rebuilt = after.rebuild > eager_parts.rebuild;
+                eager_steps.push_back(e);
+            };
+            // Rotate which runs first, so that none always finds the caches warm
+            // (eager: the same physics to round-off, on its own substeps).
+            switch (steps.size() % 3) {
+            case 0:
                 s.graph_s = timed_step(graph, t_end);
                 s.barrier_s = timed_step(barrier, t_end);
-            } else {
+                eager_step();
+                break;
+            case 1:
                 s.barrier_s = timed_step(barrier, t_end);
+                eager_step();
                 s.graph_s = timed_step(graph, t_end);
+                break;
+            default:
+                eager_step();
+                s.graph_s = timed_step(graph, t_end);
+                s.barrier_s = timed_step(barrier, t_end);
             }
             s.active_fraction = (graph.stats().particle_updates - before) / N;
             const Parts parts_after(graph.timers());
@@ -117,12 +152,17 @@ int main(int argc, char** argv) {
                 active_blocks += a != 0;
             s.block_fraction = static_cast<double>(active_blocks) /
                                static_cast<double>(graph.graph().block_count());
+            s.drifted_fraction = (graph.stats().blocks_drifted - drifted_before) /
+                                 static_cast<double>(graph.graph().block_count());
             if (s.active_fraction == 1.0) {
                 full_graph.push_back(s.graph_s);
                 full_barrier.push_back(s.barrier_s);
             }
             steps.push_back(s);
         }
+        std::printf("neighbour rebuilds: %zu with drift on demand, %zu drifting every block; "
+                    "substeps %zu and %zu\n",
+                    graph.stats().rebuilds, eager.stats().rebuilds, graph.steps(), eager.steps());
         if (graph.time() != barrier.time() || graph.steps() != barrier.steps())
             throw std::runtime_error("the two schedules took different substeps");
         // The replays in runs of their own: they take time inside each step.
@@ -164,11 +204,13 @@ int main(int argc, char** argv) {
                     100 * median(blocks), 1e3 * median(g), 1e3 * median(b), median(b) / median(g),
                     median(g) / full);
     }
-    std::printf("\nWhere a graph-mode substep's time goes, median per band over the substeps "
-                "without a neighbour rebuild [ms]:\n%-22s %8s %10s %10s %10s %10s %10s\n",
-                "active particles", "substeps", "drift", "nb check", "clock", "stages", "other");
+    std::printf(
+        "\nWhere a graph-mode substep's time goes, median per band over the substeps "
+        "without a neighbour rebuild [ms], and the blocks drifted:\n%-22s %8s %10s %10s %10s %10s "
+        "%10s %10s\n",
+        "active particles", "substeps", "drift", "nb check", "clock", "stages", "other", "drifted");
     for (int k = 0; k + 1 < 7; ++k) {
-        std::vector<double> drift, check, clock, stages, other;
+        std::vector<double> drift, check, clock, stages, other, drifted;
         for (const auto& s : steps)
             if (s.active_fraction >= bands[k] && s.active_fraction < bands[k + 1] &&
                 s.rebuild_s == 0) {
@@ -177,6 +219,7 @@ int main(int argc, char** argv) {
                 clock.push_back(s.clock_s);
                 stages.push_back(s.stages_s);
                 other.push_back(s.graph_s - s.drift_s - s.check_s - s.clock_s - s.stages_s);
+                drifted.push_back(s.drifted_fraction);
             }
         if (drift.empty()) continue;
         char band[32];
@@ -184,9 +227,36 @@ int main(int argc, char** argv) {
             std::snprintf(band, sizeof band, "100 %%");
         else
             std::snprintf(band, sizeof band, "%g - %g %%", 100 * bands[k], 100 * bands[k + 1]);
-        std::printf("%-22s %8zu %10.3f %10.3f %10.3f %10.3f %10.3f\n", band, drift.size(),
+        std::printf("%-22s %8zu %10.3f %10.3f %10.3f %10.3f %10.3f %9.0f%%\n", band, drift.size(),
                     1e3 * median(drift), 1e3 * median(check), 1e3 * median(clock),
-                    1e3 * median(stages), 1e3 * median(other));
+                    1e3 * median(stages), 1e3 * median(other), 100 * median(drifted));
+    }
+    std::printf("\nDrift on demand against drifting every block at every substep (graph mode, "
+                "each run's own substeps), medians per band over the substeps without a "
+                "neighbour rebuild [ms]:\n%-22s %8s %10s %10s %10s %10s %10s\n",
+                "active particles", "substeps", "drift", "eager", "substep", "eager", "ratio");
+    for (int k = 0; k + 1 < 7; ++k) {
+        std::vector<double> lazy_drift, lazy_wall, eager_drift, eager_wall;
+        for (const auto& s : steps)
+            if (s.active_fraction >= bands[k] && s.active_fraction < bands[k + 1] &&
+                s.rebuild_s == 0) {
+                lazy_drift.push_back(s.drift_s);
+                lazy_wall.push_back(s.graph_s);
+            }
+        for (const auto& e : eager_steps)
+            if (e.active_fraction >= bands[k] && e.active_fraction < bands[k + 1] && !e.rebuilt) {
+                eager_drift.push_back(e.drift_s);
+                eager_wall.push_back(e.wall_s);
+            }
+        if (lazy_wall.empty() || eager_wall.empty()) continue;
+        char band[32];
+        if (bands[k] == 1.0)
+            std::snprintf(band, sizeof band, "100 %%");
+        else
+            std::snprintf(band, sizeof band, "%g - %g %%", 100 * bands[k], 100 * bands[k + 1]);
+        std::printf("%-22s %8zu %10.3f %10.3f %10.3f %10.3f %9.2fx\n", band, lazy_wall.size(),
+                    1e3 * median(lazy_drift), 1e3 * median(eager_drift), 1e3 * median(lazy_wall),
+                    1e3 * median(eager_wall), median(lazy_wall) / median(eager_wall));
     }
     std::printf("\nSpeedup of the graph's stages on P workers, replayed from this run's node "
                 "times (P = 1: their work):\n%-4s %14s %14s %14s %14s\n",

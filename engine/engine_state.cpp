@@ -71,7 +71,10 @@ EngineState Simulation<Dim>::save_state() const {
     // so that a restart may go on with individual ones.
     const auto dt = plan_.particle_dt();
     s.effects.emplace_back("timestep limits", std::vector<double>(dt.begin(), dt.end()));
-    if (individual_) s.effects.emplace_back("timestep hierarchy.clock", clock_.save());
+    if (individual_) {
+        s.effects.emplace_back("timestep hierarchy.clock", clock_.save());
+        s.effects.emplace_back("timestep hierarchy.drift", lazy_.save());
+    }
     for (std::size_t k = 0; k < diagnostics_.names().size(); ++k)
         s.diagnostics.emplace_back(diagnostics_.names()[k],
                                    std::vector<double>{diagnostics_.values()[k]});
@@ -139,7 +142,18 @@ void Simulation<Dim>::restore_state(const EngineState& s) {
         clock_.restore(saved_clock
                            ? require(s.effects, "timestep hierarchy.clock", 3, "timestep state")
                            : std::vector<double>{s.time, 0, 0});
-    if (individual_) clock_.index_blocks(p_, block_size());
+    if (individual_) {
+        clock_.index_blocks(p_, block_size());
+        // Each block at the tick it was drifted to; a checkpoint without them
+        // drifted every block at every substep (or stepped globally).
+        if (const auto* drift = find_named(s.effects, "timestep hierarchy.drift")) {
+            lazy_.restore(*drift, block_count());
+        } else {
+            lazy_.reset(block_count(), clock_.synchronised() ? TimestepHierarchy<Dim>::cycle_ticks
+                                                             : clock_.tick());
+            set_drift_speeds(lazy_.all());
+        }
+    }
     std::vector<std::string> names;
     std::vector<double> values;
     for (const auto& [name, v] : s.diagnostics) {

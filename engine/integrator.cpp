@@ -28,44 +28,90 @@ void Integrator<Dim>::start(Particles<Dim>& p) const {
 namespace {
 // One global step dt: everyone opens with dt/2 and is predicted dt/2 further.
 struct GlobalStep {
-    double half;
+    double half, dt;
+    const GlobalStep& at(std::size_t) const { return *this; }
+    double drift() const { return dt; }
     static constexpr bool opens(std::size_t) { return true; }
     double kick(std::size_t) const { return half; }
     double predict(std::size_t) const { return half; }
 };
-// Individual steps: particle i opens at its step's first tick and is
-// predicted from its half-step time, mid-step, to the tick `next`.
+// Individual steps, one block drifted from tick `from` (where it was left) to
+// `next`: particle i opens where its step began at `from` (an opening kick
+// waits until its block is next drifted: nothing changes its rates or values
+// in between) and is predicted from its half-step time, mid-step, to `next`.
 struct OwnSteps {
     const double *begin, *ticks;
-    double now, next, delta;
-    bool opens(std::size_t i) const { return begin[i] == now; }
+    double from, next, delta;
+    double drift() const { return (next - from) * delta; }
+    bool opens(std::size_t i) const { return begin[i] == from; }
     double kick(std::size_t i) const { return 0.5 * ticks[i] * delta; }
     double predict(std::size_t i) const { return (next - begin[i] - 0.5 * ticks[i]) * delta; }
+};
+struct LazySteps {
+    const double *begin, *ticks, *from;
+    double next, delta;
+    OwnSteps at(std::size_t b) const { return {begin, ticks, from[b], next, delta}; }
 };
 } // namespace
 
 template <int Dim>
 NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box, double dt,
                                           std::size_t blocks, std::size_t block_size) const {
-    return sweep(p, box, dt, GlobalStep{0.5 * dt}, blocks, block_size);
+    return sweep(
+        p, box, GlobalStep{0.5 * dt, dt}, blocks, [](std::size_t k) { return k; }, block_size);
 }
 
 template <int Dim>
-NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box, const Ticks& t,
-                                          std::size_t blocks, std::size_t block_size) const {
-    const OwnSteps s{p.col(Field::step_begin), p.col(Field::step_ticks), t.now, t.next, t.delta};
-    return sweep(p, box, (t.next - t.now) * t.delta, s, blocks, block_size);
+NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box, double next,
+                                          double delta, std::span<const std::uint32_t> blocks,
+                                          std::span<const double> from,
+                                          std::size_t block_size) const {
+    const LazySteps s{p.col(Field::step_begin), p.col(Field::step_ticks), from.data(), next, delta};
+    return sweep(
+        p, box, s, blocks.size(), [&](std::size_t k) { return blocks[k]; }, block_size);
+}
+
+template <int Dim>
+double Integrator<Dim>::drift_speed(const Particles<Dim>& p, std::size_t b, std::size_t block_size,
+                                    double from, double delta) const {
+    const auto it = std::find_if(evolved_.begin(), evolved_.end(), [](const physics::Evolved& y) {
+        return y.half == Field::velocity_half;
+    });
+    if (it == evolved_.end()) return 0;
+    const double* begin = p.col(Field::step_begin);
+    const double* ticks = p.col(Field::step_ticks);
+    const std::size_t i0 = b * block_size, i1 = std::min(p.size(), i0 + block_size);
+    double v2max = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const bool opens = begin[i] == from;
+        double v2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+            const double v =
+                opens ? p.col(it->value, d)[i] + 0.5 * ticks[i] * delta * p.col(it->rate, d)[i]
+                      : p.col(it->half, d)[i];
+            v2 += v * v;
+        }
+        v2max = std::max(v2max, v2);
+    }
+    // A hair wider: the opening kick rounds, and this is a bound.
+    return std::sqrt(v2max) * (1.0 + 1e-12);
 }
 
 // Opening kick, prediction, drift and the start-of-step copies, per block.
+// Every update y + c dy is one explicit fused multiply-add: the compiler may
+// contract a * b + c differently in each schedule's loop, and the global and
+// individual schemes must give the same bits with one level.
 template <int Dim>
-template <class Schedule>
-NonFinite Integrator<Dim>::sweep(Particles<Dim>& p, const Box<Dim>& box, double dt,
-                                 const Schedule& s, std::size_t blocks,
+template <class Schedules, class BlockOf>
+NonFinite Integrator<Dim>::sweep(Particles<Dim>& p, const Box<Dim>& box, const Schedules& steps,
+                                 std::size_t count, const BlockOf& block_of,
                                  std::size_t block_size) const {
     const FieldSet written = drift_writes();
-    std::vector<NonFinite> bad(blocks);
-    tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+    std::vector<NonFinite> bad(count);
+    tbb::parallel_for(std::size_t(0), count, [&](std::size_t slot) {
+        const std::size_t b = block_of(slot);
+        const auto s = steps.at(b);
+        const double dt = s.drift();
         const std::size_t i0 = b * block_size, i1 = std::min(p.size(), i0 + block_size);
         for (const auto& y : evolved_)
             for (int c = 0; c < p.components(y.value); ++c) {
@@ -74,8 +120,8 @@ NonFinite Integrator<Dim>::sweep(Particles<Dim>& p, const Box<Dim>& box, double 
                 double* yh = p.col(y.half, c);
                 double* yp = p.col(y.pred, c);
                 for (std::size_t i = i0; i < i1; ++i) {
-                    if (s.opens(i)) yh[i] = y0[i] + s.kick(i) * dy[i];
-                    yp[i] = yh[i] + s.predict(i) * dy[i];
+                    if (s.opens(i)) yh[i] = std::fma(s.kick(i), dy[i], y0[i]);
+                    yp[i] = std::fma(s.predict(i), dy[i], yh[i]);
                 }
             }
         for (int d = 0; d < Dim; ++d) {
@@ -83,7 +129,7 @@ NonFinite Integrator<Dim>::sweep(Particles<Dim>& p, const Box<Dim>& box, double 
             const double* vh = p.col(Field::velocity_half, d);
             const double L = box.length(d);
             for (std::size_t i = i0; i < i1; ++i) {
-                double xn = x[i] + dt * vh[i];
+                double xn = std::fma(dt, vh[i], x[i]);
                 if (box.periodic[d]) {
                     if (xn >= box.hi[d])
                         xn -= L;
@@ -122,7 +168,7 @@ NonFinite Integrator<Dim>::sweep(Particles<Dim>& p, const Box<Dim>& box, double 
             std::vector<std::uint32_t> range(i1 - i0);
             for (std::size_t i = i0; i < i1; ++i)
                 range[i - i0] = static_cast<std::uint32_t>(i);
-            bad[b] = first_non_finite(p, written, range);
+            bad[slot] = first_non_finite(p, written, range);
         }
     });
     for (const NonFinite& f : bad)
@@ -157,10 +203,10 @@ void Integrator<Dim>::close(Particles<Dim>& p, double dt, std::span<const std::u
             const double* dy = p.col(y.rate, c);
             if (step.empty())
                 for (const std::uint32_t i : active)
-                    out[i] = yh[i] + half * dy[i];
+                    out[i] = std::fma(half, dy[i], yh[i]);
             else
                 for (const std::uint32_t i : active)
-                    out[i] = yh[i] + 0.5 * step[i] * dy[i];
+                    out[i] = std::fma(0.5 * step[i], dy[i], yh[i]);
         }
 }
 

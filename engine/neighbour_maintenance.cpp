@@ -42,22 +42,6 @@ void morton_order(const Particles<Dim>& p, const Box<Dim>& box, std::vector<std:
     });
 }
 
-template <int Dim>
-double max_displacement2(const Particles<Dim>& p, const std::array<std::vector<double>, Dim>& x0,
-                         const physics::PeriodicWrap<Dim>& wrap) {
-    double dmax2 = 0;
-    const auto x = p.columns(Field::position);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        double s = 0;
-        for (int d = 0; d < Dim; ++d) {
-            const double dx = wrap.apply(x[d][i] - x0[d][i], d);
-            s += dx * dx;
-        }
-        dmax2 = std::max(dmax2, s);
-    }
-    return dmax2;
-}
-
 } // namespace
 
 template <int Dim>
@@ -166,6 +150,9 @@ void NeighbourMaintenance<Dim>::build_lists(std::size_t n) {
     });
     profile_.halos = seconds_since(t0);
     dmax_ = 0;
+    stale_.assign(nb, 1); // the next check sees every block afresh
+    block_drift2_.assign(nb, 0);
+    block_need_.assign(nb, 0);
 }
 
 template <int Dim>
@@ -246,14 +233,49 @@ void NeighbourMaintenance<Dim>::compact_all(const Particles<Dim>& p) {
 }
 
 template <int Dim>
-bool NeighbourMaintenance<Dim>::valid(const Particles<Dim>& p) {
+void NeighbourMaintenance<Dim>::touch(std::span<const std::uint32_t> blocks) {
+    for (const std::uint32_t b : blocks)
+        stale_[b] = 1;
+}
+
+template <int Dim>
+bool NeighbourMaintenance<Dim>::valid(const Particles<Dim>& p, std::span<const double> lag) {
     if (!built()) return false;
+    const std::size_t n = p.size();
+    const std::size_t nb = block_count(n);
+    if (!lag.empty() && lag.size() != nb)
+        throw std::logic_error("neighbour check: " + std::to_string(lag.size()) + " lags for " +
+                               std::to_string(nb) + " blocks");
     const physics::PeriodicWrap<Dim> wrap(box_.periods());
-    dmax_ = std::sqrt(max_displacement2<Dim>(p, x_build_, wrap));
+    const auto x = p.columns(Field::position);
     const double* h = p.col(Field::smoothing_length);
-    // Leave room for h to grow by a few per cent during this step's density solve.
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if (kernel_radius_ * h[i] * 1.03 + 2.0 * dmax_ > search_radius_[i]) return false;
+    // Per block: the largest squared drift since the build and the largest
+    // R h (with room for h to grow by a few per cent during this step's
+    // density solve) beyond the search radius; only where x or h changed.
+    tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
+        if (!stale_[b]) return;
+        const std::size_t i1 = std::min(n, (b + 1) * block_size_);
+        double d2 = 0, need = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = b * block_size_; i < i1; ++i) {
+            double s = 0;
+            for (int d = 0; d < Dim; ++d) {
+                const double dx = wrap.apply(x[d][i] - x_build_[d][i], d);
+                s += dx * dx;
+            }
+            d2 = std::max(d2, s);
+            need = std::max(need, kernel_radius_ * h[i] * 1.03 - search_radius_[i]);
+        }
+        block_drift2_[b] = d2;
+        block_need_[b] = need;
+        stale_[b] = 0;
+    });
+    // Each block's drift bound: what its positions show, plus how far its
+    // particles may have gone since they were written.
+    dmax_ = 0;
+    for (std::size_t b = 0; b < nb; ++b)
+        dmax_ = std::max(dmax_, std::sqrt(block_drift2_[b]) + (lag.empty() ? 0.0 : lag[b]));
+    for (std::size_t b = 0; b < nb; ++b)
+        if (block_need_[b] + 2.0 * dmax_ > 0) return false;
     return true;
 }
 

@@ -59,8 +59,15 @@ public:
     const std::vector<double>& search_radii() const { return search_radius_; }
 
     // False when some h or drift may have moved a neighbour outside the lists;
-    // also updates dmax, the largest drift since the build.
-    bool valid(const Particles<Dim>& p);
+    // also updates dmax, the largest drift since the build. Reads only the
+    // blocks touched since the last call (every block after a build); lag[b]
+    // (empty: none) bounds how far block b's particles have moved since their
+    // positions were written (engine/lazy_drift.hpp), so that the test sees
+    // every particle at the present time.
+    bool valid(const Particles<Dim>& p, std::span<const double> lag = {});
+    // These blocks' positions or smoothing lengths changed: the next valid() reads them.
+    void touch(std::span<const std::uint32_t> blocks);
+    void touch_all() { std::fill(stale_.begin(), stale_.end(), 1); }
 
     const NeighbourLists& lists() const { return lists_; }
     // Compacts the candidate lists of particles [first, last) to the pairs
@@ -110,6 +117,11 @@ private:
     std::vector<double> search_radius_;
     std::array<std::vector<double>, Dim> x_build_;
     double dmax_ = 0;
+    // Per block, as the last valid() found them: the largest squared drift
+    // since the build, the largest R h 1.03 - search radius, and whether
+    // they must be read again.
+    std::vector<double> block_drift2_, block_need_;
+    std::vector<char> stale_;
     RebuildProfile profile_;
 };
 

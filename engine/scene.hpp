@@ -66,6 +66,11 @@ struct NumericsConfig {
     // levels (factors of 2) below the longest (1: one global step).
     bool individual_timesteps = false;
     int timestep_levels = 31;
+    // With individual timesteps, drift only the blocks a substep reads (the
+    // active ones and their halos, engine/lazy_drift.hpp); false: every
+    // block at every substep (the same physics to round-off, for benchmarks
+    // and tests).
+    bool lazy_drift = true;
 
     // hfact, or the kernel's default when it is 0: the one place the fallback lives.
     double resolved_hfact() const {

@@ -2,6 +2,8 @@
 
 #include "engine/scene_effects.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -127,6 +129,8 @@ void Simulation<Dim>::refresh_columns() {
 
 template <int Dim>
 void Simulation<Dim>::rebuild_neighbours() {
+    // The sort reads every position: a substep drifts its other blocks first.
+    if (in_substep_) drift_to_next(lazy_.behind(next_tick_));
     const auto t0 = std::chrono::steady_clock::now();
     neighbours_.rebuild(p_);
     refresh_columns();
@@ -148,11 +152,13 @@ void Simulation<Dim>::rebuild_neighbours() {
     }
     ++stats_.rebuilds;
     if (individual_) clock_.index_blocks(p_, block_size()); // particles changed blocks
-    if (in_substep_) { // the store was sorted: the active set moved
+    if (in_substep_) { // the store was sorted: the active set moved, the blocks hold others
         std::fill(active_mask_.begin(), active_mask_.end(), 0);
         for (auto& list : active_per_block_)
             list.clear();
         activate();
+        lazy_.reset(block_count(), next_tick_);
+        set_drift_speeds(lazy_.all());
     }
     timers_.record_phase_event("neighbours", steps_, t0);
     timers_.add_phase("neighbours", seconds_since(t0));
@@ -242,6 +248,7 @@ void Simulation<Dim>::initialise() {
         rebuild_neighbours();
     }
     integrator_.start(p_);
+    neighbours_.touch_all(); // the density solve set every h
     if (!neighbours_.valid(p_)) rebuild_neighbours();
     run_graph();
 }
@@ -262,7 +269,12 @@ void Simulation<Dim>::activate() {
 template <int Dim>
 void Simulation<Dim>::check_neighbours() {
     const auto t0 = std::chrono::steady_clock::now();
-    const bool valid = neighbours_.valid(p_);
+    // With individual steps, each block's bound on how far it moved since it was drifted.
+    lag_.clear();
+    if (in_substep_)
+        for (std::size_t b = 0; b < lazy_.blocks(); ++b)
+            lag_.push_back(lazy_.lag(b, next_tick_, clock_.delta()));
+    const bool valid = neighbours_.valid(p_, lag_);
     timers_.add_phase("neighbour check", seconds_since(t0));
     if (!valid) rebuild_neighbours();
 }
@@ -271,33 +283,19 @@ void Simulation<Dim>::check_neighbours() {
 template <int Dim>
 double Simulation<Dim>::substep(double dt_max) {
     const auto tn = std::chrono::steady_clock::now();
-    if (clock_.synchronised()) {
-        const BlockLayout layout{neighbours_.block_size(), &neighbours_.halos()};
-        const auto bins =
-            engine::timestep_bins(plan_.particle_dt(), neighbours_.interactions(), layout);
-        clock_.begin_cycle(p_, bins, plan_.particle_dt(), neighbours_.interactions(), layout, time_,
-                           dt_max, scene_.numerics.timestep_levels);
-    }
+    if (clock_.synchronised()) begin_cycle(dt_max);
     const double now = clock_.tick();
     next_tick_ = clock_.next_tick();
-    timers_.add_phase("timestep clock", seconds_since(tn));
     dt_ = (next_tick_ - now) * clock_.delta();
-    const auto t0 = std::chrono::steady_clock::now();
-    if (const auto bad = integrator_.open_and_drift(
-            p_, scene_.box, {now, next_tick_, clock_.delta()}, graph_.block_count(), block_size());
-        bad.found())
-        throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
-                             " in stage 'drift' at step " + std::to_string(steps_) +
-                             ": particle id " + std::to_string(p_.ids()[bad.particle]));
-    timers_.record_phase_event("drift", steps_, t0);
-    timers_.add_phase("drift", seconds_since(t0));
     in_substep_ = true;
-    check_neighbours();
-    auto tc = std::chrono::steady_clock::now();
     activate();
-    timers_.add_phase("timestep clock", seconds_since(tc));
+    timers_.add_phase("timestep clock", seconds_since(tn));
+    drift_to_next(scene_.numerics.lazy_drift ? lazy_.select(active_blocks_, neighbours_.halos())
+                                             : lazy_.all());
+    check_neighbours();
     run_graph();
-    tc = std::chrono::steady_clock::now();
+    neighbours_.touch(active_blocks_); // their h changed
+    const auto tc = std::chrono::steady_clock::now();
     clock_.advance(p_, next_tick_, plan_.particle_dt(), plan_.active_particles());
     if (!clock_.synchronised()) {
         const auto woken = clock_.limit_and_wake(p_, plan_.active_particles(), active_mask_,
@@ -312,6 +310,7 @@ double Simulation<Dim>::substep(double dt_max) {
         changed_blocks_.erase(std::unique(changed_blocks_.begin(), changed_blocks_.end()),
                               changed_blocks_.end());
         clock_.reindex_blocks(p_, changed_blocks_);
+        set_drift_speeds(changed_blocks_);
     }
     timers_.add_phase("timestep clock", seconds_since(tc));
     in_substep_ = false;
@@ -323,6 +322,51 @@ double Simulation<Dim>::substep(double dt_max) {
     time_ = clock_.time();
     ++steps_;
     return dt_;
+}
+
+// Every particle is at the cycle's start: each takes its first step, and
+// every block is drifted to tick 0 of the new cycle (the last one's end).
+template <int Dim>
+void Simulation<Dim>::begin_cycle(double dt_max) {
+    const auto ticks = lazy_.ticks();
+    if (std::any_of(ticks.begin(), ticks.end(),
+                    [](double t) { return t != TimestepHierarchy<Dim>::cycle_ticks; }))
+        throw std::logic_error("a cycle of individual timesteps began with blocks not drifted "
+                               "to the last one's end");
+    const BlockLayout layout{neighbours_.block_size(), &neighbours_.halos()};
+    const auto bins =
+        engine::timestep_bins(plan_.particle_dt(), neighbours_.interactions(), layout);
+    clock_.begin_cycle(p_, bins, plan_.particle_dt(), neighbours_.interactions(), layout, time_,
+                       dt_max, scene_.numerics.timestep_levels);
+    lazy_.reset(block_count(), 0);
+    set_drift_speeds(lazy_.all());
+}
+
+// The listed blocks' speeds from here to their next kick, for the lag bound.
+template <int Dim>
+void Simulation<Dim>::set_drift_speeds(std::span<const std::uint32_t> blocks) {
+    tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t k) {
+        const std::uint32_t b = blocks[k];
+        lazy_.set_speed(
+            b, integrator_.drift_speed(p_, b, block_size(), lazy_.ticks()[b], clock_.delta()));
+    });
+}
+
+// Opening kicks, drift and prediction of the listed blocks to this substep's end.
+template <int Dim>
+void Simulation<Dim>::drift_to_next(std::span<const std::uint32_t> blocks) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (const auto bad = integrator_.open_and_drift(p_, scene_.box, next_tick_, clock_.delta(),
+                                                    blocks, lazy_.ticks(), block_size());
+        bad.found())
+        throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
+                             " in stage 'drift' at step " + std::to_string(steps_) +
+                             ": particle id " + std::to_string(p_.ids()[bad.particle]));
+    lazy_.drifted(blocks, next_tick_);
+    neighbours_.touch(blocks);
+    stats_.blocks_drifted += static_cast<double>(blocks.size());
+    timers_.record_phase_event("drift", steps_, t0);
+    timers_.add_phase("drift", seconds_since(t0));
 }
 
 template <int Dim>
@@ -351,6 +395,7 @@ double Simulation<Dim>::step(double dt_max) {
     }
     timers_.record_phase_event("drift", steps_, t0);
     timers_.add_phase("drift", seconds_since(t0));
+    neighbours_.touch_all(); // every particle drifted, and the last step set every h
     check_neighbours();
     run_graph();
     stats_.particle_updates += static_cast<double>(p_.size());

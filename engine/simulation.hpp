@@ -20,6 +20,7 @@
 #include "engine/diagnostics.hpp"
 #include "engine/engine_state.hpp"
 #include "engine/integrator.hpp"
+#include "engine/lazy_drift.hpp"
 #include "engine/neighbour_maintenance.hpp"
 #include "engine/particles.hpp"
 #include "engine/scene.hpp"
@@ -43,6 +44,7 @@ struct StepStats {
     std::size_t bisections = 0;          // h solves where Newton-Raphson gave way to bisection
     double particle_updates = 0;         // particles whose forces a step computed, summed
     std::size_t woken = 0;               // individual steps cut short by a neighbour's
+    double blocks_drifted = 0;           // individual steps: blocks drifted, summed over substeps
     // Wall seconds of the rebuild phases, summed over rebuilds.
     double sort = 0, permute = 0, tree = 0, query = 0, halos = 0, graph = 0;
     // With the timestep bins tracked: particle updates the steps took (N per
@@ -94,6 +96,9 @@ public:
     const NeighbourLists& neighbours() const { return neighbours_.lists(); }
     // Candidate and interaction lists, block halos, the last rebuild's phases.
     const NeighbourMaintenance<Dim>& neighbour_maintenance() const { return neighbours_; }
+    // Individual timesteps: the tick each block was last drifted to (engine/lazy_drift.hpp).
+    const LazyDrift& lazy_drift() const { return lazy_; }
+    const TimestepHierarchy<Dim>& clock() const { return clock_; }
     const StepGraph& graph() const { return graph_; }
     const StepPlan<Dim>& plan() const { return plan_; }
     const Integrator<Dim>& integrator() const { return integrator_; }
@@ -122,6 +127,9 @@ private:
     void update_bins();
     double substep(double dt_max);
     void activate(); // the particles whose step ends at next_tick_ (individual steps)
+    void begin_cycle(double dt_max);
+    void drift_to_next(std::span<const std::uint32_t> blocks);
+    void set_drift_speeds(std::span<const std::uint32_t> blocks);
     std::string outgrowing() const; // names the particle whose h outgrew its list
 
     Scene<Dim> scene_;
@@ -148,6 +156,8 @@ private:
     std::vector<double> own_step_;
     std::vector<std::vector<std::uint32_t>> active_per_block_;
     std::vector<std::uint32_t> active_blocks_, changed_blocks_; // ascending
+    LazyDrift lazy_; // which tick each block was drifted to
+    std::vector<double> lag_;
     std::size_t active_count_ = 0;
     double dt_ = 0, dt_next_ = 0, time_ = 0;
     std::size_t steps_ = 0;

@@ -57,8 +57,11 @@ void StabilityMonitor<Dim>::sample(const engine::Simulation<Dim>& sim) {
     }
     // The pair walk costs about a tenth of a step (Sedov 32^3: 7 of 55 ms),
     // so it runs every few steps (by step number: a restart samples the same
-    // steps), at every output and, for the report, at the end.
-    if (sim.steps() % separation_every == 0) sample_separation(sim);
+    // steps), at every output and, for the report, at the end. Individual
+    // timesteps: at every cycle's end, where every particle (and its list)
+    // is at the same time; a cycle is several substeps.
+    const bool individual = sim.scene().numerics.individual_timesteps;
+    if (individual || sim.steps() % separation_every == 0) sample_separation(sim);
 }
 
 template <int Dim>
@@ -78,6 +81,9 @@ void StabilityMonitor<Dim>::merge_separation(const engine::ClosestPair& c, doubl
 
 template <int Dim>
 void StabilityMonitor<Dim>::after_step(const engine::Simulation<Dim>& sim) {
+    // Within a cycle of individual timesteps the particles are at different
+    // times (and the diagnostics are the cycle start's): nothing to sample.
+    if (!sim.synchronised()) return;
     sample(sim);
     const auto& d = sim.diagnostics();
     if (divb_limit_ > 0 && d.has("divb_error_mean") && !(divb_weighted_ <= divb_limit_)) {
@@ -108,7 +114,7 @@ nlohmann::json StabilityMonitor<Dim>::report(const engine::Simulation<Dim>& sim,
     // The last state is sampled for the report only, so that the saved
     // record (the checkpoint's) is the same whether or not the run ends here.
     StabilityMonitor last = *this;
-    last.sample_separation(sim);
+    if (sim.synchronised()) last.sample_separation(sim); // else positions of several times
     if (last.min_separation_ >= 0)
         r["min_separation"] = {{"over_local_spacing", last.min_separation_},
                                {"time", last.min_separation_time_},

@@ -52,7 +52,8 @@ public:
     // the value and the limit when the div B error has run away.
     void after_step(const engine::Simulation<Dim>& sim);
     // The closest pair now (the driver calls it at every output; after_step
-    // samples it every `separation_every` steps).
+    // samples it every `separation_every` steps, or with individual
+    // timesteps at every cycle's end).
     void sample_separation(const engine::Simulation<Dim>& sim);
     static constexpr std::size_t separation_every = 8;
     nlohmann::json report(const engine::Simulation<Dim>& sim, bool finite) const;
