@@ -191,14 +191,18 @@ typename TimestepHierarchy<Dim>::Woken TimestepHierarchy<Dim>::limit_and_wake(
                           auto& mine_requests = requests.local();
                           for (std::size_t k = r.begin(); k != r.end(); ++k) {
                               const std::uint32_t i = active_list[k];
-                              double shortest = ticks[i];
-                              for (const std::uint32_t j : lists.of(i))
+                              // One pass for the shortest step and the longest asleep.
+                              double shortest = ticks[i], asleep = 0;
+                              for (const std::uint32_t j : lists.of(i)) {
                                   shortest = std::min(shortest, ticks[j]);
+                                  asleep = std::max(asleep, active[j] ? 0.0 : ticks[j]);
+                              }
                               // A power of two at most 4x the shortest: it still divides the tick.
                               double mine = ticks[i];
                               while (mine > factor * shortest)
                                   mine *= 0.5;
                               limited[k] = mine;
+                              if (asleep <= factor * mine) continue; // none to wake
                               for (const std::uint32_t j : lists.of(i))
                                   if (!active[j] && ticks[j] > factor * mine)
                                       mine_requests.emplace_back(j, tick_ + mine);

@@ -40,6 +40,7 @@ void StabilityMonitor<Dim>::start(const engine::Simulation<Dim>& sim) {
     energy_drift_ = 0;
     divb_mean_max_ = divb_max_max_ = divb_weighted_max_ = divb_weighted_ = 0;
     min_separation_ = -1;
+    separation_sampled_ = sim.steps();
     sample(sim);
 }
 
@@ -58,10 +59,14 @@ void StabilityMonitor<Dim>::sample(const engine::Simulation<Dim>& sim) {
     // The pair walk costs about a tenth of a step (Sedov 32^3: 7 of 55 ms),
     // so it runs every few steps (by step number: a restart samples the same
     // steps), at every output and, for the report, at the end. Individual
-    // timesteps: at every cycle's end, where every particle (and its list)
-    // is at the same time; a cycle is several substeps.
+    // timesteps: at the first cycle's end (every particle, and its list, at
+    // one time) at least that many substeps after the last sample.
     const bool individual = sim.scene().numerics.individual_timesteps;
-    if (individual || sim.steps() % separation_every == 0) sample_separation(sim);
+    if (individual ? sim.steps() >= separation_sampled_ + separation_every
+                   : sim.steps() % separation_every == 0) {
+        sample_separation(sim);
+        separation_sampled_ = sim.steps();
+    }
 }
 
 template <int Dim>
@@ -131,7 +136,8 @@ std::vector<std::pair<std::string, std::vector<double>>> StabilityMonitor<Dim>::
         {"energy", {energy0_, energy_drift_}},
         {"divb", {divb_mean_max_, divb_max_max_, divb_weighted_max_, divb_weighted_}},
         {"separation",
-         {min_separation_, min_separation_time_, min_separation_ids_[0], min_separation_ids_[1]}}};
+         {min_separation_, min_separation_time_, min_separation_ids_[0], min_separation_ids_[1]}},
+        {"separation sampled", {static_cast<double>(separation_sampled_)}}};
 }
 
 template <int Dim>
@@ -162,6 +168,8 @@ void StabilityMonitor<Dim>::restore(
     min_separation_time_ = (*s)[1];
     min_separation_ids_[0] = (*s)[2];
     min_separation_ids_[1] = (*s)[3];
+    const auto* sampled = find("separation sampled", 1); // none before individual timesteps
+    separation_sampled_ = sampled ? static_cast<std::size_t>((*sampled)[0]) : sim.steps();
 }
 
 template class StabilityMonitor<1>;

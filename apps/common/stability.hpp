@@ -74,6 +74,7 @@ private:
     double divb_mean_max_ = 0, divb_max_max_ = 0, divb_weighted_max_ = 0, divb_weighted_ = 0;
     double min_separation_ = -1, min_separation_time_ = 0; // < 0: no pair yet
     double min_separation_ids_[2] = {-1, -1};
+    std::size_t separation_sampled_ = 0; // the step of the last sample (individual timesteps)
 };
 
 extern template class StabilityMonitor<1>;
