@@ -527,9 +527,13 @@ void Run<Dim>::write_summary(const engine::Simulation<Dim>& sim, nlohmann::json 
     summary["neighbour_rebuild_phases_seconds"] = {{"sort", st.sort},   {"permute", st.permute},
                                                    {"tree", st.tree},   {"query", st.query},
                                                    {"halos", st.halos}, {"graph", st.graph}};
+    // Per particle step of this run (with individual timesteps a substep
+    // steps only its active particles): the start's density solve included,
+    // a restart's earlier legs not.
+    const double n = static_cast<double>(sim.particles().size());
     summary["density_evaluations_per_particle_step"] =
-        static_cast<double>(st.density_evaluations) /
-        (static_cast<double>(sim.particles().size()) * static_cast<double>(sim.steps() + 1));
+        static_cast<double>(st.density_evaluations - evaluations_at_start_) /
+        (st.particle_updates + (first_step == 0 ? n : 0.0));
     if (opt_.timestep_bins) summary["timestep_bins"] = timestep_bins_summary(sim, true);
     summary["particle_updates"] = st.particle_updates;
     summary["timesteps"] = opt_.timesteps;
@@ -596,6 +600,7 @@ RunResult Run<Dim>::execute(engine::Simulation<Dim>& sim, const Diagnostics& fin
             {"file", opt_.restart}, {"step", sim.steps()}, {"time", sim.time()}};
     const auto t_start = clock::now();
     const std::size_t first_step = sim.steps();
+    evaluations_at_start_ = sim.stats().density_evaluations;
     CheckpointCadence cadence(opt_, sim.time());
     ProgressLine progress(opt_.quiet, opt_.t_end, sim.time());
 

@@ -131,6 +131,7 @@ private:
         std::uint64_t kept_rows = 0;
     };
     Cursor cursor_;
+    std::size_t evaluations_at_start_ = 0; // density evaluations before this run's first step
 
     CommonOptions opt_;
     std::string app_;
