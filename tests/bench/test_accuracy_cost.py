@@ -41,7 +41,8 @@ for col in ("problem", "scheme", "resolution", "measure", "error", "wall_seconds
             "stage_density_seconds", "stage_forces_seconds"):
     check(col in rows[0], f"runs.csv has column {col}")
 problems = {r["problem"] for r in rows}
-check(problems == {"sod", "brio-wu", "alfven", "orszag-tang", "kelvin-helmholtz", "sedov"},
+check(problems == {"sod", "brio-wu", "alfven", "orszag-tang", "kelvin-helmholtz", "sedov",
+                   "turbulence"},
       f"every problem measured: {sorted(problems)}")
 for r in rows:
     check(float(r["wall_seconds"]) > 0 and float(r["cpu_seconds"]) > 0 and int(r["steps"]) > 0,
@@ -83,11 +84,29 @@ for n in (12, 16):
     upd = {r["scheme"]: json.loads(r["error_parts"])["particle_updates"] for r in rows
            if r["problem"] == "sedov" and int(r["resolution"]) == n}
     check(upd["individual"] < upd["global"], f"sedov n={n}: fewer updates ({upd})")
+# Turbulence: both timestep schemes scored against the 1.5x global run's rms
+# Mach, individual steps in fewer particle updates and within 10 % of the
+# global steps' Mach at the same n (the driving sets the steady state; the
+# scheme may move it by its scatter, a few per cent, not more).
+for n in (8, 12):
+    parts = {r["scheme"]: json.loads(r["error_parts"]) for r in rows
+             if r["problem"] == "turbulence" and int(r["resolution"]) == n}
+    check(set(parts) == {"global", "individual"}, f"turbulence n={n}: both schemes ({parts})")
+    if set(parts) != {"global", "individual"}:
+        continue
+    g, i = parts["global"], parts["individual"]
+    check(g["mach_rms_reference"] == i["mach_rms_reference"] and g["mach_rms_reference"] > 1,
+          f"turbulence n={n}: one supersonic reference ({g['mach_rms_reference']})")
+    check(abs(i["mach_rms"] / g["mach_rms"] - 1) < 0.1,
+          f"turbulence n={n}: rms Mach {i['mach_rms']:.3f} individual, {g['mach_rms']:.3f} global")
+    check(i["particle_updates"] < g["particle_updates"], f"turbulence n={n}: fewer updates")
+check(os.path.isdir(os.path.join(outdir, "runs", "turbulence-global-n18")),
+      "turbulence 1.5x reference ran")
 # Brio-Wu's reference is a separate 8x run, not one of the plotted ones.
 check(os.path.isdir(os.path.join(outdir, "runs", "brio-wu-tp13-n1024")), "Brio-Wu 8x reference ran")
 
 md = open(os.path.join(outdir, "accuracy-cost.md")).read()
-for p in ("sod", "brio-wu", "alfven", "orszag-tang", "kelvin-helmholtz", "sedov"):
+for p in ("sod", "brio-wu", "alfven", "orszag-tang", "kelvin-helmholtz", "sedov", "turbulence"):
     png = os.path.join(outdir, f"accuracy_cost_{p}.png")
     check(os.path.getsize(png) > 10000, f"{png} written")
     check(f"(accuracy_cost_{p}.png)" in md, f"report embeds {p}'s plot")
