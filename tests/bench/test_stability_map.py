@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """bench/stability-map on its smoke grid (constant viscosity; tp13 with cleaning
-at beta 1 and 1e-3; Mach 2 and 10): the CSV, the maps and the report exist,
-every cell has a verdict, the Mach 2 hydro tube is stable with a small L1,
-and a rerun reuses every run.
+at beta 1 and 1e-3; Mach 2 and 10; the pairing axis' cubic and Wendland C4 at
+hfact 1.5): the CSV, the maps and the report exist, every cell has a verdict,
+the Mach 2 hydro tube is stable with a small L1, the cubic pairs and the
+Wendland C4 holds, and a rerun reuses every run.
 
     test_stability_map.py SCRIPT BINDIR OUTDIR
 """
@@ -34,7 +35,25 @@ check(hydro2 and float(hydro2[0]["l1"]) < 0.05, "hydro Mach 2 L1 below 0.05")
 for scheme in ("hydro-visc-const", "mhd-tp13-clean"):
     png = os.path.join(outdir, f"stability_map_{scheme}.png")
     check(os.path.exists(png) and os.path.getsize(png) > 5000, f"{png} written")
+# The pairing axis, one cell on each side of the edge: the cubic at hfact 1.5
+# (113 neighbours) pairs and stays paired (Dehnen & Aly 2012: beyond about
+# 60), the Wendland C4 at the same hfact holds.
+with open(os.path.join(outdir, "pairing_map.csv")) as f:
+    pairs = {r["kernel"]: r for r in csv.DictReader(f)}
+check(set(pairs) == {"cubic", "wendland-c4"}, f"two pairing cells (got {sorted(pairs)})")
+if "cubic" in pairs:
+    c = pairs["cubic"]
+    check(c["verdict"] == "paired" and float(c["paired_end"]) > 0.1
+          and float(c["paired_late_share"]) >= 0.9,
+          f"cubic hfact 1.5 paired persistently ({c['verdict']}, {c['paired_end']})")
+if "wendland-c4" in pairs:
+    w = pairs["wendland-c4"]
+    check(w["verdict"] == "stable" and float(w["paired_peak"]) <= 0.01,
+          f"Wendland C4 hfact 1.5 stable ({w['verdict']}, peak {w['paired_peak']})")
+png = os.path.join(outdir, "stability_map_pairing.png")
+check(os.path.exists(png) and os.path.getsize(png) > 5000, f"{png} written")
 md = open(os.path.join(outdir, "stability_map.md")).read()
+check("## Pairing" in md and "Dehnen & Aly" in md, "report has the pairing axis and its comparison")
 check("Reading the map" in md and "app wall time" in md, "report has its reading notes and app time")
 
 stamps = {r: os.path.getmtime(os.path.join(outdir, "runs", r, "summary.json"))
