@@ -50,10 +50,23 @@ if "wendland-c4" in pairs:
     w = pairs["wendland-c4"]
     check(w["verdict"] == "stable" and float(w["paired_peak"]) <= 0.01,
           f"Wendland C4 hfact 1.5 stable ({w['verdict']}, peak {w['paired_peak']})")
+# The field-strength axis, tp13 with cleaning: at beta 1 both hold; at beta
+# 0.02 (magnetic pressure 50x the gas pressure) the uncorrected scheme clumps
+# (Phillips & Monaghan 1985: beta < 1) and the Borve correction holds.
+with open(os.path.join(outdir, "field_map.csv")) as f:
+    field = {(r["tensile"], float(r["beta"])): r for r in csv.DictReader(f)}
+check(len(field) == 4, f"four field cells (got {len(field)})")
+for (tensile, beta), want in [(("True", 1.0), "stable"), (("False", 1.0), "stable"),
+                              (("True", 0.02), "stable"), (("False", 0.02), "clumped")]:
+    c = field.get((tensile, beta))
+    check(c is not None and c["verdict"] == want,
+          f"field tensile {tensile} beta {beta:g}: {c and c['verdict']} (want {want})")
+check(os.path.exists(os.path.join(outdir, "stability_map_field_tp13.png")), "field map drawn")
 png = os.path.join(outdir, "stability_map_pairing.png")
 check(os.path.exists(png) and os.path.getsize(png) > 5000, f"{png} written")
 md = open(os.path.join(outdir, "stability_map.md")).read()
 check("## Pairing" in md and "Dehnen & Aly" in md, "report has the pairing axis and its comparison")
+check("## Field strength" in md and "Phillips & Monaghan" in md, "report has the field axis")
 check("Reading the map" in md and "app wall time" in md, "report has its reading notes and app time")
 
 stamps = {r: os.path.getmtime(os.path.join(outdir, "runs", r, "summary.json"))
