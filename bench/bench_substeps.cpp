@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cstdio>
 #include <sstream>
+#include <string>
 
 namespace {
 
@@ -60,6 +61,21 @@ double timed_step(engine::Simulation<3>& sim, double t_end) {
     const auto t0 = std::chrono::steady_clock::now();
     sim.step(t_end - sim.time());
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Bands of the share of particles a substep updates: [0, 1 %), ..., [50, 100 %), 100 %.
+constexpr double bands[] = {0, 0.01, 0.05, 0.2, 0.5, 1.0, 1.01};
+constexpr int band_count = 6;
+bool in_band(double active_fraction, int k) {
+    return active_fraction >= bands[k] && active_fraction < bands[k + 1];
+}
+std::string band_label(int k) {
+    char band[32];
+    if (bands[k] == 1.0)
+        std::snprintf(band, sizeof band, "100 %%");
+    else
+        std::snprintf(band, sizeof band, "%g - %g %%", 100 * bands[k], 100 * bands[k + 1]);
+    return band;
 }
 
 double median(std::vector<double> v) {
@@ -185,22 +201,17 @@ int main(int argc, char** argv) {
                 "active blocks", "graph", "barrier", "barrier/", "graph vs");
     std::printf("%-22s %8s %12s %10s %10s %10s %10s\n", "", "", "(median)", "[ms]", "[ms]", "graph",
                 "full step");
-    const double bands[] = {0, 0.01, 0.05, 0.2, 0.5, 1.0, 1.01};
-    for (int k = 0; k + 1 < 7; ++k) {
+    for (int k = 0; k < band_count; ++k) {
         std::vector<double> g, b, blocks;
         for (const auto& s : steps)
-            if (s.active_fraction >= bands[k] && s.active_fraction < bands[k + 1]) {
+            if (in_band(s.active_fraction, k)) {
                 g.push_back(s.graph_s);
                 b.push_back(s.barrier_s);
                 blocks.push_back(s.block_fraction);
             }
         if (g.empty()) continue;
-        char band[32];
-        if (bands[k] == 1.0)
-            std::snprintf(band, sizeof band, "100 %%");
-        else
-            std::snprintf(band, sizeof band, "%g - %g %%", 100 * bands[k], 100 * bands[k + 1]);
-        std::printf("%-22s %8zu %11.0f%% %10.2f %10.2f %10.2f %9.3fx\n", band, g.size(),
+        const std::string band = band_label(k);
+        std::printf("%-22s %8zu %11.0f%% %10.2f %10.2f %10.2f %9.3fx\n", band.c_str(), g.size(),
                     100 * median(blocks), 1e3 * median(g), 1e3 * median(b), median(b) / median(g),
                     median(g) / full);
     }
@@ -209,11 +220,10 @@ int main(int argc, char** argv) {
         "without a neighbour rebuild [ms], and the blocks drifted:\n%-22s %8s %10s %10s %10s %10s "
         "%10s %10s\n",
         "active particles", "substeps", "drift", "nb check", "clock", "stages", "other", "drifted");
-    for (int k = 0; k + 1 < 7; ++k) {
+    for (int k = 0; k < band_count; ++k) {
         std::vector<double> drift, check, clock, stages, other, drifted;
         for (const auto& s : steps)
-            if (s.active_fraction >= bands[k] && s.active_fraction < bands[k + 1] &&
-                s.rebuild_s == 0) {
+            if (in_band(s.active_fraction, k) && s.rebuild_s == 0) {
                 drift.push_back(s.drift_s);
                 check.push_back(s.check_s);
                 clock.push_back(s.clock_s);
@@ -222,41 +232,33 @@ int main(int argc, char** argv) {
                 drifted.push_back(s.drifted_fraction);
             }
         if (drift.empty()) continue;
-        char band[32];
-        if (bands[k] == 1.0)
-            std::snprintf(band, sizeof band, "100 %%");
-        else
-            std::snprintf(band, sizeof band, "%g - %g %%", 100 * bands[k], 100 * bands[k + 1]);
-        std::printf("%-22s %8zu %10.3f %10.3f %10.3f %10.3f %10.3f %9.0f%%\n", band, drift.size(),
-                    1e3 * median(drift), 1e3 * median(check), 1e3 * median(clock),
+        const std::string band = band_label(k);
+        std::printf("%-22s %8zu %10.3f %10.3f %10.3f %10.3f %10.3f %9.0f%%\n", band.c_str(),
+                    drift.size(), 1e3 * median(drift), 1e3 * median(check), 1e3 * median(clock),
                     1e3 * median(stages), 1e3 * median(other), 100 * median(drifted));
     }
     std::printf("\nDrift on demand against drifting every block at every substep (graph mode, "
                 "each run's own substeps), medians per band over the substeps without a "
                 "neighbour rebuild [ms]:\n%-22s %8s %10s %10s %10s %10s %10s\n",
                 "active particles", "substeps", "drift", "eager", "substep", "eager", "ratio");
-    for (int k = 0; k + 1 < 7; ++k) {
+    for (int k = 0; k < band_count; ++k) {
         std::vector<double> lazy_drift, lazy_wall, eager_drift, eager_wall;
         for (const auto& s : steps)
-            if (s.active_fraction >= bands[k] && s.active_fraction < bands[k + 1] &&
-                s.rebuild_s == 0) {
+            if (in_band(s.active_fraction, k) && s.rebuild_s == 0) {
                 lazy_drift.push_back(s.drift_s);
                 lazy_wall.push_back(s.graph_s);
             }
         for (const auto& e : eager_steps)
-            if (e.active_fraction >= bands[k] && e.active_fraction < bands[k + 1] && !e.rebuilt) {
+            if (in_band(e.active_fraction, k) && !e.rebuilt) {
                 eager_drift.push_back(e.drift_s);
                 eager_wall.push_back(e.wall_s);
             }
         if (lazy_wall.empty() || eager_wall.empty()) continue;
-        char band[32];
-        if (bands[k] == 1.0)
-            std::snprintf(band, sizeof band, "100 %%");
-        else
-            std::snprintf(band, sizeof band, "%g - %g %%", 100 * bands[k], 100 * bands[k + 1]);
-        std::printf("%-22s %8zu %10.3f %10.3f %10.3f %10.3f %9.2fx\n", band, lazy_wall.size(),
-                    1e3 * median(lazy_drift), 1e3 * median(eager_drift), 1e3 * median(lazy_wall),
-                    1e3 * median(eager_wall), median(lazy_wall) / median(eager_wall));
+        const std::string band = band_label(k);
+        std::printf("%-22s %8zu %10.3f %10.3f %10.3f %10.3f %9.2fx\n", band.c_str(),
+                    lazy_wall.size(), 1e3 * median(lazy_drift), 1e3 * median(eager_drift),
+                    1e3 * median(lazy_wall), 1e3 * median(eager_wall),
+                    median(lazy_wall) / median(eager_wall));
     }
     std::printf("\nSpeedup of the graph's stages on P workers, replayed from this run's node "
                 "times (P = 1: their work):\n%-4s %14s %14s %14s %14s\n",

@@ -13,6 +13,8 @@ Integrator<Dim>::Integrator(const std::vector<physics::Effect<Dim>>& effects) {
         evolved_.insert(evolved_.end(), e.evolved.begin(), e.evolved.end());
         keep_.insert(keep_.end(), e.keep.begin(), e.keep.end());
     }
+    for (std::size_t k = 0; k < evolved_.size(); ++k)
+        if (evolved_[k].half == Field::velocity_half) velocity_ = static_cast<int>(k);
 }
 
 template <int Dim>
@@ -74,10 +76,8 @@ NonFinite Integrator<Dim>::open_and_drift(Particles<Dim>& p, const Box<Dim>& box
 template <int Dim>
 double Integrator<Dim>::drift_speed(const Particles<Dim>& p, std::size_t b, std::size_t block_size,
                                     double from, double delta) const {
-    const auto it = std::find_if(evolved_.begin(), evolved_.end(), [](const physics::Evolved& y) {
-        return y.half == Field::velocity_half;
-    });
-    if (it == evolved_.end()) return 0;
+    if (velocity_ < 0) return 0;
+    const physics::Evolved* it = &evolved_[static_cast<std::size_t>(velocity_)];
     const double* begin = p.col(Field::step_begin);
     const double* ticks = p.col(Field::step_ticks);
     const std::size_t i0 = b * block_size, i1 = std::min(p.size(), i0 + block_size);

@@ -71,6 +71,7 @@ private:
                     std::size_t count, const BlockOf& block_of, std::size_t block_size) const;
     std::vector<physics::Evolved> evolved_;
     std::vector<physics::Keep> keep_;
+    int velocity_ = -1; // the evolved velocity's index in evolved_ (-1: none)
 };
 
 extern template class Integrator<1>;

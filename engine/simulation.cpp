@@ -352,16 +352,21 @@ void Simulation<Dim>::set_drift_speeds(std::span<const std::uint32_t> blocks) {
     });
 }
 
+// A non-finite value the opening sweep wrote ends the run, naming it.
+template <int Dim>
+void Simulation<Dim>::throw_drift_error(const NonFinite& bad) const {
+    if (bad.found())
+        throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
+                             " in stage 'drift' at step " + std::to_string(steps_) +
+                             ": particle id " + std::to_string(p_.ids()[bad.particle]));
+}
+
 // Opening kicks, drift and prediction of the listed blocks to this substep's end.
 template <int Dim>
 void Simulation<Dim>::drift_to_next(std::span<const std::uint32_t> blocks) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (const auto bad = integrator_.open_and_drift(p_, scene_.box, next_tick_, clock_.delta(),
-                                                    blocks, lazy_.ticks(), block_size());
-        bad.found())
-        throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
-                             " in stage 'drift' at step " + std::to_string(steps_) +
-                             ": particle id " + std::to_string(p_.ids()[bad.particle]));
+    throw_drift_error(integrator_.open_and_drift(p_, scene_.box, next_tick_, clock_.delta(), blocks,
+                                                 lazy_.ticks(), block_size()));
     lazy_.drifted(blocks, next_tick_);
     neighbours_.touch(blocks);
     stats_.blocks_drifted += static_cast<double>(blocks.size());
@@ -378,12 +383,8 @@ double Simulation<Dim>::step(double dt_max) {
         throw NumericalError("timestep " + std::to_string(dt_) + " at step " +
                              std::to_string(steps_) + " is not positive and finite");
     const auto t0 = std::chrono::steady_clock::now();
-    if (const auto bad =
-            integrator_.open_and_drift(p_, scene_.box, dt_, graph_.block_count(), block_size());
-        bad.found())
-        throw NumericalError("non-finite " + std::string(field_name(bad.field)) +
-                             " in stage 'drift' at step " + std::to_string(steps_) +
-                             ": particle id " + std::to_string(p_.ids()[bad.particle]));
+    throw_drift_error(
+        integrator_.open_and_drift(p_, scene_.box, dt_, graph_.block_count(), block_size()));
     if (track_bins_) { // the bins this step's particles were in
         const auto n = static_cast<double>(p_.size());
         stats_.global_updates += n;

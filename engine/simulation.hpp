@@ -129,6 +129,7 @@ private:
     void activate(); // the particles whose step ends at next_tick_ (individual steps)
     void begin_cycle(double dt_max);
     void drift_to_next(std::span<const std::uint32_t> blocks);
+    void throw_drift_error(const NonFinite& bad) const;
     void set_drift_speeds(std::span<const std::uint32_t> blocks);
     std::string outgrowing() const; // names the particle whose h outgrew its list
 

@@ -38,6 +38,35 @@ TEST(LazyDrift, SelectsTheActiveBlocksHalosAndBoundsTheOthers) {
     EXPECT_THROW(again.restore(lazy.save(), 4), std::invalid_argument);
 }
 
+// The speed bound of a block: a particle whose opening kick still waits
+// (its step begins where the block was left) will drift with v + a dt/2, not
+// with its old half-step velocity; the others with their half-step velocity.
+TEST(LazyDrift, TheSpeedBoundTakesThePendingOpeningKick) {
+    physics::Effect<3> velocity;
+    velocity.evolved = {
+        {Field::velocity, Field::velocity_half, Field::velocity_pred, Field::acceleration}};
+    const engine::Integrator<3> kdk({velocity});
+    engine::Particles<3> p(2, engine::FieldSet{Field::position, Field::velocity, Field::mass,
+                                               Field::velocity_half, Field::velocity_pred,
+                                               Field::acceleration, Field::step_begin,
+                                               Field::step_ticks});
+    for (int d = 0; d < 3; ++d)
+        for (std::size_t i = 0; i < 2; ++i)
+            p.col(Field::velocity, d)[i] = p.col(Field::velocity_half, d)[i] =
+                p.col(Field::acceleration, d)[i] = 0;
+    // Particle 0 opens at tick 8, where the block was left: 1 + 0.5 * 4 ticks * 0.5 s * 2 = 3.
+    p.col(Field::step_begin)[0] = 8, p.col(Field::step_ticks)[0] = 4;
+    p.col(Field::velocity, 0)[0] = 1, p.col(Field::acceleration, 0)[0] = 2;
+    p.col(Field::velocity_half, 0)[0] = 0.5; // its last step's, no longer used
+    // Particle 1 opened at tick 0: it drifts with its half-step velocity, 2.
+    p.col(Field::step_begin)[1] = 0, p.col(Field::step_ticks)[1] = 16;
+    p.col(Field::velocity_half, 1)[1] = 2;
+    EXPECT_NEAR(kdk.drift_speed(p, 0, 2, 8, 0.5), 3.0, 1e-11);
+    // Left at tick 0 instead, it is particle 1 whose kick waits (v = a = 0), and
+    // particle 0 drifts with its half-step velocity: 0.5.
+    EXPECT_NEAR(kdk.drift_speed(p, 0, 2, 0, 0.5), 0.5, 1e-11);
+}
+
 // A stirred periodic square with a small hot spot, in small blocks: in 2D a
 // block's halo is a few blocks, so a substep's active blocks and their
 // halos are a part of the square.
