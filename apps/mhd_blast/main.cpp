@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
         scene.mhd = apps::mhd_config_from(mopt);
         engine::Simulation<2> sim(scene, blast::make_blast(cfg, opt.n, apps::hfact_from(opt)));
         apps::Run<2> driver(opt, "sph-mhd-blast", params);
+        // The share paired at every row, so that a clump that persists (the
+        // tensile instability) can be told from a pair that passes.
+        driver.add_column("paired_fraction", [](const engine::Simulation<2>& s) {
+            return engine::paired_fraction(s, 0.5);
+        });
         const auto result = driver.execute(
             sim,
             [&](const auto& s, nlohmann::json& diag) {

@@ -6,6 +6,7 @@
 #include "apps/common/dissipation_options.hpp"
 #include "apps/common/mhd_options.hpp"
 #include "apps/orszag_tang/orszag_tang.hpp"
+#include "engine/separation.hpp"
 
 #include <cstdio>
 
@@ -25,6 +26,16 @@ int main(int argc, char** argv) {
     apps::add_mhd_options(app, mopt);
     apps::DissipationOptions dopt;
     apps::add_dissipation_options(app, dopt);
+    double beta = apps::orszag_tang::standard_plasma_beta;
+    app.add_option("--plasma-beta", beta,
+                   "2 P0 / B0^2: 10/3 is the standard vortex; other values scale the field "
+                   "(below 1 the field dominates, where the tensile instability can appear)")
+        ->check(apps::finite_range(1e-12, 1e12))
+        ->capture_default_str();
+    bool pair_series = false;
+    app.add_flag("--pair-series", pair_series,
+                 "write the share of particles closer than half a local spacing at every row "
+                 "of energy.csv (about 4 % of the step time at 64^2)");
     app.callback([&] {
         apps::check_mhd(app, mopt);
         apps::check_memory(static_cast<double>(opt.n) * opt.n, 2, opt);
@@ -35,12 +46,18 @@ int main(int argc, char** argv) {
         scene.mhd = apps::mhd_config_from(mopt);
         apps::apply_dissipation(scene, dopt);
         const double hfact = apps::hfact_from(opt);
-        engine::Simulation<2> sim(scene, apps::orszag_tang::make_vortex(opt.n, hfact));
+        engine::Simulation<2> sim(scene, apps::orszag_tang::make_vortex(opt.n, hfact, beta));
         apps::Run<2> driver(opt, "sph-orszag-tang", params);
+        // The share paired at every row: the stability map tells a clump that
+        // persists (the tensile instability) from a pair that passes.
+        if (pair_series)
+            driver.add_column("paired_fraction", [](const engine::Simulation<2>& s) {
+            return engine::paired_fraction(s, 0.5);
+        });
         const auto result = driver.execute(
             sim,
             [&](const auto& s, nlohmann::json& diag) {
-                const auto e0 = apps::orszag_tang::analytic_initial_energies();
+                const auto e0 = apps::orszag_tang::analytic_initial_energies(beta);
                 diag["initial_energies_analytic"] = {
                     {"kinetic", e0.kinetic}, {"magnetic", e0.magnetic}, {"thermal", e0.thermal}};
                 nlohmann::json emag = nlohmann::json::array();
@@ -48,6 +65,7 @@ int main(int argc, char** argv) {
                     emag.push_back({entry["time"], entry["magnetic_energy"]});
                 diag["magnetic_energy"] = emag;
                 diag["resistivity_switch"] = mopt.resistivity_switch;
+                diag["plasma_beta"] = beta;
                 std::printf("Orszag-Tang (%s): E_mag at t = %.3g is %.5f\n",
                             mopt.resistivity_switch.c_str(), s.time(), s.diagnostics()["magnetic"]);
                 if (!opt.no_plot)
