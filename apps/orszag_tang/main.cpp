@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
         // persists (the tensile instability) from a pair that passes.
         if (pair_series)
             driver.add_column("paired_fraction", [](const engine::Simulation<2>& s) {
-            return engine::paired_fraction(s, 0.5);
-        });
+                return engine::paired_fraction(s, 0.5);
+            });
         const auto result = driver.execute(
             sim,
             [&](const auto& s, nlohmann::json& diag) {
