@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 namespace {
 
@@ -41,6 +44,33 @@ TEST(OrszagTang, NoCleaningRunsNoCleaningAndTakesCourantSteps) {
                 with, without);
     EXPECT_LE(without, 11u);
     EXPECT_GE(with, 2 * without - 2); // the cleaning limit binds when cleaning is on
+}
+
+// --plasma-beta scales B0 = sqrt(2 P0 / beta): the standard vortex is 10/3
+// (B0 = 1/sqrt(4 pi)), E_mag goes as 1/beta, the fast speed is
+// sqrt(c_s^2 + B0^2 / rho0) = sqrt(1 + 1.2 / beta), and the particles carry
+// that field; a beta that is not positive is refused with its name.
+TEST(OrszagTang, PlasmaBetaScalesTheField) {
+    namespace ot = apps::orszag_tang;
+    const double standard = ot::analytic_initial_energies().magnetic;
+    EXPECT_DOUBLE_EQ(ot::analytic_initial_energies(ot::standard_plasma_beta).magnetic, standard);
+    EXPECT_NEAR(ot::analytic_initial_energies(0.01).magnetic, standard * (10.0 / 3.0) / 0.01,
+                1e-12 * standard / 0.01);
+    EXPECT_NEAR(ot::fast_speed(), std::sqrt(1.36), 1e-12);
+    EXPECT_NEAR(ot::fast_speed(1e-4), std::sqrt(1.0 + 1.2e4), 1e-9);
+    const auto weak = ot::make_vortex(16, 1.2), strong = ot::make_vortex(16, 1.2, 1e-4);
+    const double scale = std::sqrt((10.0 / 3.0) / 1e-4);
+    for (std::size_t i = 0; i < weak.size(); ++i)
+        for (int k = 0; k < 2; ++k)
+            EXPECT_NEAR(strong.col(engine::Field::B, k)[i],
+                        scale * weak.col(engine::Field::B, k)[i], 1e-12 * scale);
+    EXPECT_THROW(ot::make_vortex(16, 1.2, 0.0), std::invalid_argument);
+    try {
+        ot::analytic_initial_energies(-1.0);
+        ADD_FAILURE() << "a negative beta was taken";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("--plasma-beta"), std::string::npos) << e.what();
+    }
 }
 
 TEST(OrszagTang, InitialEnergiesMatchTheReference) {
