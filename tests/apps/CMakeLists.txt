@@ -109,3 +109,9 @@ add_test(NAME stability_suite_script
                  --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --out ${CMAKE_CURRENT_BINARY_DIR}/stability-suite
                  --only noh gresho-cd10 --report ${CMAKE_CURRENT_BINARY_DIR}/stability-suite.md)
 set_tests_properties(stability_suite_script PROPERTIES TIMEOUT 300)
+
+# The dynamo study's scripts on inputs with known answers: dynamo_growth.py's
+# growth rate, saturation level and time, turbulence_spectra.py's shells.
+add_test(NAME dynamo_scripts
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dynamo_scripts.py)
+set_tests_properties(dynamo_scripts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

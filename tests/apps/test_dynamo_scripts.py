@@ -1,0 +1,162 @@
+#!/usr/bin/python3
+"""Checks the dynamo study's two scripts on inputs with known answers.
+
+scripts/dynamo_growth.py on synthetic energy.csv files: a ratio that grows as
+exp(0.7 t / T) from 1e-10 and saturates at 3e-2 (with 20 % noise) gives back
+the rate within 2 %, the level within 10 %, a time to saturation within 1 T of
+where the exponential reaches a third of the level (the script's rule: from
+then on the ratio stays within a factor of 3 of it), and 'saturated'; one
+still growing at the end is not saturated.
+
+scripts/turbulence_spectra.py on a 24^3 lattice with B_x = A sin(2 pi 2 y) and
+v_z = V sin(2 pi 3 x): the magnetic spectrum holds 95 % or more of its energy
+in shell k = 2, the kinetic one in k = 3, and each total is the mode's energy
+times the square of the cubic spline's Fourier transform at that k (the
+interpolation's smoothing) within 3 %.
+
+    /usr/bin/python3 tests/apps/test_dynamo_scripts.py
+
+Exits 0 on success, 1 on failure, 77 (ctest's skip code) without numpy or h5py.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+try:
+    import h5py
+    import numpy as np
+except ImportError as e:
+    print(f"test_dynamo_scripts: SKIP ({e})", file=sys.stderr)
+    sys.exit(77)
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+GROWTH = os.path.join(ROOT, "scripts", "dynamo_growth.py")
+SPECTRA = os.path.join(ROOT, "scripts", "turbulence_spectra.py")
+failures = []
+
+
+def check(ok, message):
+    print(f"test_dynamo_scripts: {'ok  ' if ok else 'FAIL'} {message}")
+    if not ok:
+        failures.append(message)
+
+
+def synthetic_run(folder, t_end, rate=0.7, level=3e-2, seed=3):
+    """energy.csv and summary.json of a run whose E_mag/E_kin grows at rate per T
+    from 1e-10 at t = 0 and saturates at level (log-normal noise of 20 %)."""
+    os.makedirs(folder, exist_ok=True)
+    T = 0.05
+    rng = np.random.default_rng(seed)
+    t = np.arange(0, t_end + 1e-9, 0.02)
+    ideal = np.minimum(1e-10 * np.exp(rate * t), level)
+    ratio = ideal * np.exp(0.2 * rng.standard_normal(len(t)) * (ideal >= level))
+    with open(os.path.join(folder, "energy.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["time", "emag_over_ekin"])
+        for ti, r in zip(t, ratio):
+            w.writerow([ti * T, r])
+    json.dump({"parameters": {"n": "32", "mach": "10", "sound-speed": "1"},
+               "diagnostics": {"turnover_time": T}, "wall_seconds": 1.0, "threads": 1},
+              open(os.path.join(folder, "summary.json"), "w"))
+    return np.log(level / 3 / 1e-10) / rate  # where the exponential reaches level / 3
+
+
+def test_growth(work):
+    meets = synthetic_run(os.path.join(work, "saturated"), 60)
+    synthetic_run(os.path.join(work, "growing"), 25)
+    table = os.path.join(work, "table.md")
+    png = os.path.join(work, "growth.png")
+    run = subprocess.run([sys.executable, GROWTH, os.path.join(work, "saturated"),
+                          os.path.join(work, "growing"), "--labels", "sat", "grow",
+                          "--table", table, "--output", png], capture_output=True, text=True)
+    check(run.returncode == 0, f"dynamo_growth.py exit {run.returncode}: {run.stderr[-300:]}")
+    rows = [line.split("|")[1:-1] for line in open(table) if line.startswith("| sat")
+            or line.startswith("| grow")]
+    check(len(rows) == 2, f"two table rows ({len(rows)})")
+    if len(rows) == 2:
+        sat, grow = [[c.strip() for c in r] for r in rows]
+        rate = float(sat[3].split("+-")[0])
+        check(abs(rate - 0.7) < 0.014, f"growth rate {rate} within 2 % of 0.7")
+        check(sat[5] == "yes", f"the saturated run counts as saturated ({sat[5]})")
+        level = float(sat[6].split()[0])
+        check(abs(level / 3e-2 - 1) < 0.1, f"saturation level {level} within 10 % of 0.03")
+        t_sat = float(sat[7])
+        check(abs(t_sat - meets) < 1.0, f"time to saturation {t_sat} within 1 T of {meets:.3g}")
+        check(grow[5].startswith("no"), f"the growing run is not saturated ({grow[5]})")
+        grate = float(grow[3].split("+-")[0])
+        check(abs(grate - 0.7) < 0.014, f"the growing run's rate {grate} within 2 % of 0.7")
+    check(os.path.exists(png) and os.path.getsize(png) > 5000, "the log plot is written")
+    bad = subprocess.run([sys.executable, GROWTH, os.path.join(work, "nowhere")],
+                         capture_output=True, text=True)
+    check(bad.returncode != 0 and "not found" in bad.stderr, "a missing run folder is named")
+
+
+def cubic_transform(k, h):
+    """int W(r, h) exp(i k.r) d^3r for the cubic spline with support 2h."""
+    r = np.linspace(1e-9, 2 * h, 20001)
+    q = r / h
+    w = np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, 0.25 * (2 - q) ** 3) / (np.pi * h**3)
+    return np.trapz(4 * np.pi * r**2 * w * np.sinc(k * r / np.pi), r)
+
+
+def test_spectra(work):
+    n, A, V = 24, 0.3, 2.0
+    x = -0.5 + (np.arange(n) + 0.5) / n
+    X, Y, Z = np.meshgrid(x, x, x, indexing="ij")
+    pos = np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
+    N = len(pos)
+    h = 1.2 / n
+    B = np.zeros((N, 3))
+    B[:, 0] = A * np.sin(2 * np.pi * 2 * (pos[:, 1] + 0.5))
+    vel = np.zeros((N, 3))
+    vel[:, 2] = V * np.sin(2 * np.pi * 3 * (pos[:, 0] + 0.5))
+    path = os.path.join(work, "lattice.hdf5")
+    with h5py.File(path, "w") as f:
+        hd = f.create_group("Header")
+        hd.attrs["BoxSize"] = np.ones(3)
+        hd.attrs["Time"] = np.array([0.25])
+        g = f.create_group("PartType0")
+        g["Coordinates"] = pos
+        g["Velocities"] = vel
+        g["Masses"] = np.full(N, 1.0 / N)
+        g["Densities"] = np.ones(N)
+        g["SmoothingLength"] = np.full(N, 2 * h)  # the support radius H
+        g["MagneticFluxDensities"] = B
+    out_csv = os.path.join(work, "spectra.csv")
+    run = subprocess.run([sys.executable, SPECTRA, path, "--grid", "24", "--csv", out_csv,
+                          "--output", os.path.join(work, "spectra.png"), "--kazantsev"],
+                         capture_output=True, text=True)
+    check(run.returncode == 0, f"turbulence_spectra.py exit {run.returncode}: {run.stderr[-300:]}")
+    if run.returncode != 0:
+        return
+    rows = list(csv.DictReader(open(out_csv)))
+    k = np.array([int(r["k"]) for r in rows])
+    em = np.array([float(r["E_mag"]) for r in rows])
+    ek = np.array([float(r["E_kin"]) for r in rows])
+    check(em[k == 2].sum() >= 0.95 * em.sum(), f"E_M in k = 2: {em[k == 2].sum() / em.sum():.4f}")
+    check(ek[k == 3].sum() >= 0.95 * ek.sum(), f"E_K in k = 3: {ek[k == 3].sum() / ek.sum():.4f}")
+    want_m = 0.25 * A**2 * cubic_transform(2 * np.pi * 2, h) ** 2
+    want_k = 0.25 * V**2 * cubic_transform(2 * np.pi * 3, h) ** 2
+    check(abs(em.sum() / want_m - 1) < 0.03, f"E_M {em.sum():.5g} against {want_m:.5g}")
+    check(abs(ek.sum() / want_k - 1) < 0.03, f"E_K {ek.sum():.5g} against {want_k:.5g}")
+    bad = subprocess.run([sys.executable, SPECTRA, path, "--grid", "4"], capture_output=True,
+                         text=True)
+    check(bad.returncode != 0 and "--grid 4" in bad.stderr, "a grid outside [8, 512] is named")
+
+
+def main():
+    with tempfile.TemporaryDirectory() as work:
+        test_growth(work)
+        test_spectra(work)
+    if failures:
+        print(f"test_dynamo_scripts: {len(failures)} check(s) failed", file=sys.stderr)
+        return 1
+    print("test_dynamo_scripts: OK")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
