@@ -30,8 +30,9 @@ int main(int argc, char** argv) {
     app.add_option("--plasma-beta", beta,
                    "2 P0 / B0^2: 10/3 is the standard vortex; other values scale the field "
                    "(below 1 the field dominates, where the tensile instability can appear)")
-        ->check(apps::finite_range(1e-12, 1e12))
-        ->capture_default_str();
+        ->check(apps::finite_range(1e-12, 1e12));
+    // 10/3 in full, so that config.toml replays the standard field bit for bit.
+    apps::record_default(app, "--plasma-beta", beta);
     bool pair_series = false;
     app.add_flag("--pair-series", pair_series,
                  "write the share of particles closer than half a local spacing at every row "
