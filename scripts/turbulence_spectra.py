@@ -147,12 +147,14 @@ def main():
               + (f"E_mag = {em.sum():.4g}, magnetic spectrum peaks at k = {peak}"
                  if em is not None else "no field"))
     if a.csv:
-        with open(a.csv, "w") as f:
-            f.write("label,time,k,E_kin,E_mag\n")
+        import csv
+        with open(a.csv, "w", newline="") as f:
+            w = csv.writer(f)  # quotes a label with a comma in it
+            w.writerow(["label", "time", "k", "E_kin", "E_mag"])
             for lab, t, k, ek, em in results:
                 for i in range(len(k)):
-                    f.write(f"{lab},{t:.8g},{k[i]},{ek[i]:.8g},"
-                            f"{em[i] if em is not None else float('nan'):.8g}\n")
+                    w.writerow([lab, f"{t:.8g}", k[i], f"{ek[i]:.8g}",
+                                f"{em[i] if em is not None else float('nan'):.8g}"])
     if a.output:
         import matplotlib
         matplotlib.use("Agg")
