@@ -16,8 +16,7 @@ constexpr double standard_plasma_beta = 10.0 / 3.0;
 engine::Box<2> box();
 // n x n particles on a square lattice (equal masses, uniform density), with the
 // field amplitude B0 = sqrt(2 P0 / plasma_beta).
-engine::Particles<2> make_vortex(int n, double hfact,
-                                 double plasma_beta = standard_plasma_beta);
+engine::Particles<2> make_vortex(int n, double hfact, double plasma_beta = standard_plasma_beta);
 
 // Initial energies per unit area from the analytic fields (docs/references.md).
 struct Energies {
