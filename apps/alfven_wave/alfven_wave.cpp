@@ -46,8 +46,10 @@ engine::Box<3> box<3>() {
 }
 
 template <int Dim>
-engine::Particles<Dim> make_wave(int n, double hfact) {
+engine::Particles<Dim> make_wave(int n, double hfact, int modes) {
     if (n < 8) throw std::invalid_argument("--n: " + std::to_string(n) + " is too small (>= 8)");
+    if (modes < 1)
+        throw std::invalid_argument("--modes: " + std::to_string(modes) + " must be at least 1");
     const auto bx = box<Dim>();
     const auto g = geometry<Dim>();
     std::array<int, Dim> cells;
@@ -72,7 +74,7 @@ engine::Particles<Dim> make_wave(int n, double hfact) {
             x[d] = bx.lo[d] + (static_cast<double>(rest % c) + 0.5) * spacing[d];
             rest /= c;
         }
-        const double phase = 2 * pi * dot(g.k, x, Dim);
+        const double phase = 2 * pi * modes * dot(g.k, x, Dim);
         const double s = amplitude * std::sin(phase), c = amplitude * std::cos(phase);
         for (int d = 0; d < Dim; ++d)
             p.col(Field::position, d)[i] = x[d];
@@ -88,7 +90,7 @@ engine::Particles<Dim> make_wave(int n, double hfact) {
 }
 
 template <int Dim>
-WaveErrors l1_errors(const engine::Simulation<Dim>& sim) {
+WaveErrors l1_errors(const engine::Simulation<Dim>& sim, int modes) {
     const auto& p = sim.particles();
     const auto g = geometry<Dim>();
     const double t = sim.time();
@@ -102,7 +104,7 @@ WaveErrors l1_errors(const engine::Simulation<Dim>& sim) {
             v[d] = p.col(Field::velocity, d)[i];
             B[d] = rho * p.col(Field::B_over_rho, d)[i];
         }
-        const double phase = 2 * pi * (dot(g.k, x, Dim) + t);
+        const double phase = 2 * pi * modes * (dot(g.k, x, Dim) + t);
         const double s = amplitude * std::sin(phase), c = amplitude * std::cos(phase);
         e.l1_B += std::fabs(dot(g.e1, B, 3) - s) + std::fabs(dot(g.e2, B, 3) - c);
         e.l1_v += std::fabs(dot(g.e1, v, 3) - s) + std::fabs(dot(g.e2, v, 3) - c);
@@ -113,14 +115,44 @@ WaveErrors l1_errors(const engine::Simulation<Dim>& sim) {
     return e;
 }
 
-double expected_tp13_alpha(double h) {
-    // |grad B| = k dB (a rotating perpendicular field of magnitude dB), |B| = sqrt(1 + dB^2).
-    return h * 2 * pi * amplitude / std::sqrt(1.0 + amplitude * amplitude);
+template <int Dim>
+ModeAmplitudes mode_amplitudes(const engine::Simulation<Dim>& sim, int modes) {
+    const auto& p = sim.particles();
+    const auto g = geometry<Dim>();
+    // Sums of (q.e2 + i q.e1) exp(-i phase): re = q2 cos + q1 sin, im = q1 cos - q2 sin.
+    double B_re = 0, B_im = 0, v_re = 0, v_im = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double x[3] = {0, 0, 0}, v[3], B[3];
+        for (int d = 0; d < Dim; ++d)
+            x[d] = p.col(Field::position, d)[i];
+        const double rho = p.col(Field::density)[i];
+        for (int d = 0; d < 3; ++d) {
+            v[d] = p.col(Field::velocity, d)[i];
+            B[d] = rho * p.col(Field::B_over_rho, d)[i];
+        }
+        const double phase = 2 * pi * modes * dot(g.k, x, Dim);
+        const double c = std::cos(phase), s = std::sin(phase);
+        const double B1 = dot(g.e1, B, 3), B2 = dot(g.e2, B, 3);
+        const double v1 = dot(g.e1, v, 3), v2 = dot(g.e2, v, 3);
+        B_re += B2 * c + B1 * s;
+        B_im += B1 * c - B2 * s;
+        v_re += v2 * c + v1 * s;
+        v_im += v1 * c - v2 * s;
+    }
+    const double inv = 1.0 / static_cast<double>(p.size());
+    return {std::hypot(B_re, B_im) * inv, std::hypot(v_re, v_im) * inv};
 }
 
-template engine::Particles<2> make_wave<2>(int, double);
-template engine::Particles<3> make_wave<3>(int, double);
-template WaveErrors l1_errors<2>(const engine::Simulation<2>&);
-template WaveErrors l1_errors<3>(const engine::Simulation<3>&);
+double expected_tp13_alpha(double h, int modes) {
+    // |grad B| = k dB (a rotating perpendicular field of magnitude dB), |B| = sqrt(1 + dB^2).
+    return h * 2 * pi * modes * amplitude / std::sqrt(1.0 + amplitude * amplitude);
+}
+
+template engine::Particles<2> make_wave<2>(int, double, int);
+template engine::Particles<3> make_wave<3>(int, double, int);
+template WaveErrors l1_errors<2>(const engine::Simulation<2>&, int);
+template WaveErrors l1_errors<3>(const engine::Simulation<3>&, int);
+template ModeAmplitudes mode_amplitudes<2>(const engine::Simulation<2>&, int);
+template ModeAmplitudes mode_amplitudes<3>(const engine::Simulation<3>&, int);
 
 } // namespace apps::alfven

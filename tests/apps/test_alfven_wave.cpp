@@ -6,13 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace {
 
 using engine::Field;
 
 template <int Dim>
-std::unique_ptr<engine::Simulation<Dim>> wave(int n, physics::AnyKernel kernel) {
+std::unique_ptr<engine::Simulation<Dim>> wave(int n, physics::AnyKernel kernel, int modes = 1) {
     engine::Scene<Dim> scene;
     scene.box = apps::alfven::box<Dim>();
     scene.eos = engine::Adiabatic{apps::alfven::gamma};
@@ -20,8 +21,8 @@ std::unique_ptr<engine::Simulation<Dim>> wave(int n, physics::AnyKernel kernel) 
     scene.numerics.kernel = kernel;
     scene.mhd = engine::MhdConfig{};
     const double hfact = physics::kernel_default_hfact(kernel);
-    auto sim =
-        std::make_unique<engine::Simulation<Dim>>(scene, apps::alfven::make_wave<Dim>(n, hfact));
+    auto sim = std::make_unique<engine::Simulation<Dim>>(
+        scene, apps::alfven::make_wave<Dim>(n, hfact, modes));
     sim->initialise();
     return sim;
 }
@@ -69,6 +70,47 @@ TEST(AlfvenWave, TriccoPriceSwitchReadsHkDeltaBOverB) {
     std::printf("tp13 alpha_B on the wave at n = 64: mean %.4f, worst relative deviation %.3f\n",
                 mean, worst);
     EXPECT_LT(worst, 0.10);
+}
+
+TEST(AlfvenWave, ModeAmplitudeReadsTheWaveAndOnlyItsOwnWavenumber) {
+    // The projection on exp(i k.x) gives the set amplitude at any phase, and
+    // nothing of a wave with another wavenumber (the decay rates of
+    // bench/dissipation rest on it).
+    for (int modes : {1, 2}) {
+        const auto sim = wave<2>(32, physics::QuinticSpline{}, modes);
+        const auto own = apps::alfven::mode_amplitudes<2>(*sim, modes);
+        const auto other = apps::alfven::mode_amplitudes<2>(*sim, 3 - modes);
+        EXPECT_NEAR(own.B, apps::alfven::amplitude, 1e-6) << "modes " << modes;
+        EXPECT_NEAR(own.v, apps::alfven::amplitude, 1e-12) << "modes " << modes;
+        EXPECT_LT(other.B, 1e-6) << "modes " << modes;
+        EXPECT_LT(other.v, 1e-12) << "modes " << modes;
+    }
+}
+
+TEST(AlfvenWave, ExplicitResistivityDampsTheWaveAtEtaKSquaredOverTwo) {
+    // Gamma = eta k^2 / 2 for the wave's amplitude (B and v share the loss);
+    // quintic kernel: without dissipation the wave keeps its amplitude to 1e-4.
+    auto damped = [](double eta) {
+        engine::Scene<2> scene;
+        scene.box = apps::alfven::box<2>();
+        scene.eos = engine::Adiabatic{apps::alfven::gamma};
+        scene.viscosity = engine::ViscosityConst{0.0};
+        scene.numerics.kernel = physics::QuinticSpline{};
+        scene.mhd = engine::MhdConfig{};
+        scene.mhd->resistivity = engine::ResistivityConst{0.0};
+        if (eta > 0) scene.ohmic_resistivity = engine::ExplicitResistivity{eta};
+        engine::Simulation<2> sim(scene, apps::alfven::make_wave<2>(32, 1.0));
+        sim.initialise();
+        while (sim.time() < 1.0 - 1e-12)
+            sim.step(1.0 - sim.time());
+        const auto a = apps::alfven::mode_amplitudes<2>(sim);
+        return std::sqrt(0.5 * (a.B * a.B + a.v * a.v));
+    };
+    const double eta = 2e-3, k = 2 * std::numbers::pi;
+    const double rate = std::log(damped(0.0) / damped(eta));
+    std::printf("explicit eta = %.0e: the wave decays at %.5f over a period (eta k^2 / 2 = %.5f)\n",
+                eta, rate, eta * k * k / 2);
+    EXPECT_NEAR(rate / (eta * k * k / 2), 1.0, 0.05);
 }
 
 } // namespace

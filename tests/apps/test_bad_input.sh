@@ -183,6 +183,8 @@ expect_error sph-ryu-jones "--dt-out 1e-6;;--t-end 0.08;;snapshots" --case 1a --
 expect_error sph-alfven-wave "--periods;;not a finite number" --periods nan
 expect_error sph-alfven-wave "--periods: 0 is not > 0" --periods 0
 expect_error sph-alfven-wave "--t-end 2 and --periods 1 disagree" --t-end 2 --periods 1
+expect_error sph-alfven-wave "--modes: 0 is not in [1, 64]" --modes 0
+expect_error sph-alfven-wave "--t-end 1 and --periods 1 disagree;;1/--modes (2)" --modes 2 --t-end 1 --periods 1
 expect_error sph-alfven-wave "--dim: 1 is not in [2, 3]" --dim 1
 expect_error sph-alfven-wave "--dim: nan is not an integer" --dim nan
 expect_error sph-alfven-wave "--n 1000000;;memory" --n 1000000

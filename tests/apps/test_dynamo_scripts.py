@@ -14,6 +14,15 @@ in shell k = 2, the kinetic one in k = 3, and each total is the mode's energy
 times the square of the cubic spline's Fourier transform at that k (the
 interpolation's smoothing) within 3 %.
 
+scripts/numerical_reynolds.py: on the same kind of lattice, the SPH estimate
+of <|curl v|^2 + (4/3)(div v)^2> gives V^2 k^2 F^2 / 2 for a shear wave and
+(4/3) V^2 k^2 F^2 / 2 for a compressive one within 0.5 %, F being the SPH
+gradient's response at k summed here over the lattice's own offsets (0.968
+at k h = 0.3, the continuum kernel's 0.985 less the lattice's error); on synthetic runs growing at 0.8, 0.5 and 0.2 per T with eta =
+0.01, 0.03 and 0.1, a switch growing at 0.35 gets eta_num = sqrt(0.03 x 0.1)
+(halfway in ln eta) and Rm_num = v_rms L / eta_num; one growing faster than
+every explicit run is given as a bound.
+
     /usr/bin/python3 tests/apps/test_dynamo_scripts.py
 
 Exits 0 on success, 1 on failure, 77 (ctest's skip code) without numpy or h5py.
@@ -35,6 +44,7 @@ except ImportError as e:
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 GROWTH = os.path.join(ROOT, "scripts", "dynamo_growth.py")
 SPECTRA = os.path.join(ROOT, "scripts", "turbulence_spectra.py")
+REYNOLDS = os.path.join(ROOT, "scripts", "numerical_reynolds.py")
 failures = []
 
 
@@ -147,10 +157,103 @@ def test_spectra(work):
     check(bad.returncode != 0 and "--grid 4" in bad.stderr, "a grid outside [8, 512] is named")
 
 
+def lattice_snapshot(path, velocity_of):
+    """A 24^3 lattice in the unit box, rho = 1, h = 1.2 / 24, v = velocity_of(pos)."""
+    n = 24
+    x = (np.arange(n) + 0.5) / n
+    X, Y, Z = np.meshgrid(x, x, x, indexing="ij")
+    pos = np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
+    N = len(pos)
+    with h5py.File(path, "w") as f:
+        hd = f.create_group("Header")
+        hd.attrs["BoxSize"] = np.ones(3)
+        hd.attrs["Time"] = np.array([0.25])
+        g = f.create_group("PartType0")
+        g["Coordinates"] = pos
+        g["Velocities"] = velocity_of(pos)
+        g["Masses"] = np.full(N, 1.0 / N)
+        g["Densities"] = np.ones(N)
+        g["SmoothingLengths"] = np.full(N, 1.2 / n)
+
+
+def explicit_run(folder, eta, rate, switch="const", alpha_b=0):
+    """energy.csv and summary.json of a turbulence run growing at rate per T."""
+    os.makedirs(folder, exist_ok=True)
+    T = 0.05
+    t = np.arange(0, 20 + 1e-9, 0.05)
+    with open(os.path.join(folder, "energy.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["time", "kinetic", "emag_over_ekin", "mach_rms", "driving_power"])
+        for ti in t:
+            w.writerow([ti * T, 45.0, 1e-10 * np.exp(rate * ti), 9.5, 1200.0])
+    json.dump({"parameters": {"mach": "10", "sound-speed": "1", "eta": str(eta),
+                              "alpha-b": str(alpha_b), "resistivity-switch": switch},
+               "wall_seconds": 1.0}, open(os.path.join(folder, "summary.json"), "w"))
+
+
+def test_reynolds(work):
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import numerical_reynolds
+
+    V, k, n = 2.0, 2 * np.pi, 24
+    h = 1.2 / n
+    # The estimate's response to sin(k y): sum over the lattice's offsets d of
+    # (1/N) sin(k d_y) (-W'(r) d_y / r) / k, W the cubic spline (support 2h).
+    span = np.arange(-3, 4) / n
+    dx, dy, dz = (a.ravel() for a in np.meshgrid(span, span, span, indexing="ij"))
+    r = np.sqrt(dx**2 + dy**2 + dz**2)
+    q = r / h
+    dw = np.where(q < 1, -3 * q + 2.25 * q**2, np.where(q < 2, -0.75 * (2 - q) ** 2, 0.0))
+    dw = dw / (np.pi * h**4)
+    inside = r > 0
+    F = np.sum(np.sin(k * dy[inside]) * -dw[inside] * dy[inside] / r[inside]) / n**3 / k
+    shear = os.path.join(work, "shear.hdf5")
+    lattice_snapshot(shear, lambda p: np.column_stack(
+        [V * np.sin(k * p[:, 1]), np.zeros(len(p)), np.zeros(len(p))]))
+    got = numerical_reynolds.dissipation_norm(shear)
+    want = V**2 * k**2 * F**2 / 2
+    check(abs(got / want - 1) < 0.005, f"<|curl v|^2> of a shear wave {got:.4g} against {want:.4g}")
+    compressive = os.path.join(work, "compressive.hdf5")
+    lattice_snapshot(compressive, lambda p: np.column_stack(
+        [V * np.sin(k * p[:, 0]), np.zeros(len(p)), np.zeros(len(p))]))
+    got = numerical_reynolds.dissipation_norm(compressive)
+    want = 4.0 / 3.0 * V**2 * k**2 * F**2 / 2
+    check(abs(got / want - 1) < 0.005, f"(4/3)<(div v)^2> of a compressive wave {got:.4g} against "
+          f"{want:.4g}")
+
+    runs = []
+    for eta, rate in ((0.01, 0.8), (0.03, 0.5), (0.1, 0.2)):
+        runs.append(os.path.join(work, f"eta{eta}"))
+        explicit_run(runs[-1], eta, rate)
+    explicit_run(os.path.join(work, "switch"), 0, 0.35, "tp13", 1)
+    explicit_run(os.path.join(work, "fast"), 0, 0.9, "tp13", 1)
+    table = os.path.join(work, "reynolds.md")
+    run = subprocess.run([sys.executable, REYNOLDS, "--explicit", *runs, "--switch",
+                          f"mid={work}/switch", f"fast={work}/fast", "--table", table,
+                          "--output", os.path.join(work, "reynolds.png")],
+                         capture_output=True, text=True)
+    check(run.returncode == 0, f"numerical_reynolds.py exit {run.returncode}: {run.stderr[-300:]}")
+    if run.returncode != 0:
+        return
+    rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[1:-1]]
+            for line in open(table) if line.startswith("| mid") or line.startswith("| fast")}
+    eta = float(rows["mid"][2])
+    check(abs(eta / np.sqrt(0.003) - 1) < 0.01, f"eta_num {eta} is sqrt(0.03 x 0.1)")
+    rm = float(rows["mid"][3])
+    check(abs(rm / (9.5 * 0.5 / np.sqrt(0.003)) - 1) < 0.01, f"Rm_num {rm} is v_rms L / eta_num")
+    check(rows["fast"][2].startswith("<") and rows["fast"][3].startswith(">"),
+          f"a switch faster than every explicit run gets bounds ({rows['fast'][2:4]})")
+    bad = subprocess.run([sys.executable, REYNOLDS, "--explicit", f"{work}/switch", "--switch",
+                          f"x={work}/switch"], capture_output=True, text=True)
+    check(bad.returncode != 0 and "not an alpha_B = 0 run" in bad.stderr,
+          "a switch run given as an explicit one is refused")
+
+
 def main():
     with tempfile.TemporaryDirectory() as work:
         test_growth(work)
         test_spectra(work)
+        test_reynolds(work)
     if failures:
         print(f"test_dynamo_scripts: {len(failures)} check(s) failed", file=sys.stderr)
         return 1

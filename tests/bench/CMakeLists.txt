@@ -23,3 +23,11 @@ add_test(NAME timesteps_script
                  ${PROJECT_SOURCE_DIR}/bench/timesteps ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${CMAKE_CURRENT_BINARY_DIR}/timesteps)
 set_tests_properties(timesteps_script PROPERTIES TIMEOUT 300)
+
+# bench/dissipation on its smoke grid: the calibration gives back an explicit
+# diffusivity, the schemes' orders are those their terms imply, a rerun reuses.
+add_test(NAME dissipation_script
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dissipation.py
+                 ${PROJECT_SOURCE_DIR}/bench/dissipation ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 ${CMAKE_CURRENT_BINARY_DIR}/dissipation)
+set_tests_properties(dissipation_script PROPERTIES TIMEOUT 300)
