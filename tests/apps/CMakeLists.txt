@@ -115,3 +115,8 @@ set_tests_properties(stability_suite_script PROPERTIES TIMEOUT 300)
 add_test(NAME dynamo_scripts
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dynamo_scripts.py)
 set_tests_properties(dynamo_scripts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# scripts/orszag_tang_resolution.py: E_mag at a time and N_eff on synthetic runs.
+add_test(NAME orszag_tang_resolution_script
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_orszag_tang_resolution.py)
+set_tests_properties(orszag_tang_resolution_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
