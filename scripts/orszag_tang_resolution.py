@@ -7,7 +7,8 @@ usage: orszag_tang_resolution.py RUN_DIR [RUN_DIR ...] [--times 0.5 1]
                                  [--output PNG] [--table MD]
 
 Each RUN_DIR is an sph-orszag-tang run (energy.csv and summary.json; its n
-and --resistivity-switch are read from the summary). E_mag at a time is
+and --resistivity-switch are read from the summary), or a prefix P with
+P-energy.csv and P-summary.json (the copies kept in docs/results/orszag_tang). E_mag at a time is
 interpolated linearly between the two energy.csv rows around it. N_eff:
 linear interpolation of the const runs' E_mag against ln N, not
 extrapolated ("> N" where a run keeps more than the highest const run, "< N"
@@ -26,9 +27,14 @@ BASELINE = "const"
 
 
 def read(folder):
+    if os.path.isdir(folder):
+        summary_path, energy_path = (os.path.join(folder, "summary.json"),
+                                     os.path.join(folder, "energy.csv"))
+    else:
+        summary_path, energy_path = folder + "-summary.json", folder + "-energy.csv"
     try:
-        summary = json.load(open(os.path.join(folder, "summary.json")))
-        with open(os.path.join(folder, "energy.csv")) as f:
+        summary = json.load(open(summary_path))
+        with open(energy_path) as f:
             rows = list(csv.DictReader(f))
     except FileNotFoundError as e:
         sys.exit(f"orszag_tang_resolution.py: {folder}: {e.strerror}: {e.filename}")
@@ -116,7 +122,7 @@ def plot(runs, output):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("runs", nargs="+", metavar="RUN_DIR")
+    ap.add_argument("runs", nargs="+", metavar="RUN_DIR")  # or a prefix
     ap.add_argument("--times", nargs="+", type=float, default=[0.5, 1.0])
     ap.add_argument("--output", help="the E_mag(t) panels (PNG)")
     ap.add_argument("--table", help="write the markdown table here too")
