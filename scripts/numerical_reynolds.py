@@ -5,6 +5,7 @@ Reynolds number from the kinetic energy balance.
 
 usage: numerical_reynolds.py --explicit RUN [RUN ...] --switch LABEL=RUN [...]
                              [--window 2 16] [--every 2] [--table MD] [--output PNG]
+                             [--nu-check RUN --nu-window 2 6]
 
 RUN is an sph-turbulence run folder (energy.csv, summary.json and, for the
 viscosity, snapshots), or a prefix P with P-energy.csv and P-summary.json
@@ -35,6 +36,10 @@ The rules, set before the runs:
                the viscosity of a fluid that loses energy at the same rate
                with the same resolved gradients.
   Re_num       v_rms L / nu_num; Pm_num = Rm_num / Re_num.
+  --nu-check   a run with an explicit --nu: the same energy balance over
+               --nu-window (snapshots every T) must give at least that nu
+               (the explicit term dissipates nu <...> and the artificial
+               viscosity adds to it).
 """
 
 import argparse
@@ -178,8 +183,23 @@ def main():
     ap.add_argument("--every", type=float, default=2.0, help="T between the snapshots used")
     ap.add_argument("--table", help="write the markdown tables here")
     ap.add_argument("--output", help="the growth rate against eta (PNG)")
+    ap.add_argument("--nu-check", help="a run with an explicit --nu and snapshots")
+    ap.add_argument("--nu-window", nargs=2, type=float, default=[2.0, 6.0])
     args = ap.parse_args()
     window = tuple(args.window)
+    check_lines = []
+    if args.nu_check:
+        r = read(args.nu_check)
+        nu = nu_num(r, tuple(args.nu_window), 1.0)
+        if not nu:
+            raise SystemExit(f"numerical_reynolds.py: {args.nu_check} has no snapshots in "
+                             f"{args.nu_window[0]:g}-{args.nu_window[1]:g} T")
+        explicit_nu = float(r["params"].get("nu", 0))
+        check_lines = ["", f"Check of the energy balance: a run with explicit nu = {explicit_nu:g} "
+                       f"(and {r['params'].get('viscosity-switch')} viscosity) over "
+                       f"{args.nu_window[0]:g}-{args.nu_window[1]:g} T gives nu = {nu[0]:.3g} "
+                       f"+- {nu[1]:.1g} ({nu[2]} snapshots, eps = {nu[3]:.4g}), "
+                       f"{nu[0] / explicit_nu:.2f} times the explicit nu."]
 
     explicit = []
     for run in args.explicit:
@@ -206,7 +226,7 @@ def main():
               "Re_num | Pm_num |", "|---|---|---|---|---|---|---|"]
     results = []
     for spec in args.switch:
-        label, run = spec.split("=", 1)
+        label, run = spec.rsplit("=", 1)
         r = read(run)
         rate, err = growth_rate(r, window)
         eta, bound = eta_at_rate(curve, rate)
@@ -226,7 +246,7 @@ def main():
                      f"{nu_text} | {re_text} | {pm_text} |")
         results.append((label, rate, err))
         print(lines[-1])
-    text = "\n".join(lines) + "\n"
+    text = "\n".join(lines + check_lines) + "\n"
     print(text)
     if args.table:
         with open(args.table, "w") as f:
@@ -242,9 +262,12 @@ def main():
         for e in explicit:
             if e["eta"] == 0:
                 ax.axhline(e["rate"], color="k", ls=":", label="alpha_B = 0, eta = 0")
+        right = max(e["eta"] for e in pos) if pos else 1.0
         for k, (label, rate, err) in enumerate(results):
-            ax.axhspan(rate - err, rate + err, color=f"C{k}", alpha=0.2)
-            ax.axhline(rate, color=f"C{k}", label=label)
+            # the switch's rate across the plot, its uncertainty as a bar beside the curve
+            ax.axhline(rate, color=f"C{k}", lw=1, label=f"{label} ({rate:.2f} +- {err:.2f})")
+            ax.errorbar([right * (1.3 + 0.15 * k)], [rate], yerr=[err], fmt="o", color=f"C{k}",
+                        capsize=3)
         ax.set_xscale("log")
         ax.set_xlabel("explicit eta")
         ax.set_ylabel(f"growth rate of E_mag/E_kin per T ({window[0]:g}-{window[1]:g} T)")
