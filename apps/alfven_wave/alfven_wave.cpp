@@ -17,6 +17,22 @@ double dot(const std::array<double, 3>& a, const double* x, int dim) {
         s += a[d] * x[d];
     return s;
 }
+// A particle's position (zero beyond Dim), velocity and B = rho (B/rho).
+struct ParticleState {
+    double x[3] = {0, 0, 0}, v[3] = {0, 0, 0}, B[3] = {0, 0, 0};
+};
+template <int Dim>
+ParticleState particle_state(const engine::Particles<Dim>& p, std::size_t i) {
+    ParticleState s;
+    for (int d = 0; d < Dim; ++d)
+        s.x[d] = p.col(Field::position, d)[i];
+    const double rho = p.col(Field::density)[i];
+    for (int d = 0; d < 3; ++d) {
+        s.v[d] = p.col(Field::velocity, d)[i];
+        s.B[d] = rho * p.col(Field::B_over_rho, d)[i];
+    }
+    return s;
+}
 } // namespace
 
 template <>
@@ -96,14 +112,7 @@ WaveErrors l1_errors(const engine::Simulation<Dim>& sim, int modes) {
     const double t = sim.time();
     WaveErrors e;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        double x[3] = {0, 0, 0}, v[3], B[3];
-        for (int d = 0; d < Dim; ++d)
-            x[d] = p.col(Field::position, d)[i];
-        const double rho = p.col(Field::density)[i];
-        for (int d = 0; d < 3; ++d) {
-            v[d] = p.col(Field::velocity, d)[i];
-            B[d] = rho * p.col(Field::B_over_rho, d)[i];
-        }
+        const auto [x, v, B] = particle_state(p, i);
         const double phase = 2 * pi * modes * (dot(g.k, x, Dim) + t);
         const double s = amplitude * std::sin(phase), c = amplitude * std::cos(phase);
         e.l1_B += std::fabs(dot(g.e1, B, 3) - s) + std::fabs(dot(g.e2, B, 3) - c);
@@ -122,14 +131,7 @@ ModeAmplitudes mode_amplitudes(const engine::Simulation<Dim>& sim, int modes) {
     // Sums of (q.e2 + i q.e1) exp(-i phase): re = q2 cos + q1 sin, im = q1 cos - q2 sin.
     double B_re = 0, B_im = 0, v_re = 0, v_im = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        double x[3] = {0, 0, 0}, v[3], B[3];
-        for (int d = 0; d < Dim; ++d)
-            x[d] = p.col(Field::position, d)[i];
-        const double rho = p.col(Field::density)[i];
-        for (int d = 0; d < 3; ++d) {
-            v[d] = p.col(Field::velocity, d)[i];
-            B[d] = rho * p.col(Field::B_over_rho, d)[i];
-        }
+        const auto [x, v, B] = particle_state(p, i);
         const double phase = 2 * pi * modes * dot(g.k, x, Dim);
         const double c = std::cos(phase), s = std::sin(phase);
         const double B1 = dot(g.e1, B, 3), B2 = dot(g.e2, B, 3);
