@@ -145,6 +145,11 @@ def dissipation_norm(snapshot):
     return float((m * density).sum() / m.sum())
 
 
+def total_mass(snapshot):
+    with h5py.File(snapshot, "r") as f:
+        return float(f["PartType0"]["Masses"][:].sum())
+
+
 def snapshot_times(folder):
     out = []
     for path in sorted(glob.glob(os.path.join(folder, "snapshot_*.hdf5"))):
@@ -169,8 +174,7 @@ def nu_num(r, window, every):
     t_phys = r["time"][use]
     eps = float(np.mean(r["driving_power"][use]))
     eps -= float(np.polyfit(t_phys, r["kinetic"][use], 1)[0])  # less dE_kin/dt
-    box_mass = 1.0  # rho = 1 in the unit box
-    eps /= box_mass
+    eps /= total_mass(chosen[0][1])  # energy.csv holds the box's power; nu needs it per unit mass
     values = [eps / dissipation_norm(p) for _, p in chosen]
     return float(np.mean(values)), float(np.std(values)), len(values), eps
 

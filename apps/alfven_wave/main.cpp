@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -26,12 +27,17 @@ int run(const apps::CommonOptions& opt, const apps::MhdOptions& mopt,
     const double hfact = apps::hfact_from(opt);
     engine::Simulation<Dim> sim(scene, apps::alfven::make_wave<Dim>(opt.n, hfact, modes));
     apps::Run<Dim> driver(opt, "sph-alfven-wave", params);
-    driver.add_column("B_perp_amplitude", [modes](const engine::Simulation<Dim>& s) {
-        return apps::alfven::mode_amplitudes<Dim>(s, modes).B;
-    });
-    driver.add_column("v_perp_amplitude", [modes](const engine::Simulation<Dim>& s) {
-        return apps::alfven::mode_amplitudes<Dim>(s, modes).v;
-    });
+    // Both columns come from one pass over the particles per row: the second
+    // reads what the first computed at the same time.
+    auto latest = std::make_shared<std::pair<double, apps::alfven::ModeAmplitudes>>(
+        -1.0, apps::alfven::ModeAmplitudes{});
+    auto amplitudes = [modes, latest](const engine::Simulation<Dim>& s) {
+        if (latest->first != s.time())
+            *latest = {s.time(), apps::alfven::mode_amplitudes<Dim>(s, modes)};
+        return latest->second;
+    };
+    driver.add_column("B_perp_amplitude", [amplitudes](const auto& s) { return amplitudes(s).B; });
+    driver.add_column("v_perp_amplitude", [amplitudes](const auto& s) { return amplitudes(s).v; });
     const auto result = driver.execute(sim, [&](const auto& s, nlohmann::json& diag) {
         const auto e = apps::alfven::l1_errors<Dim>(s, modes);
         diag["l1_B_perp"] = e.l1_B;

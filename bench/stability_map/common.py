@@ -12,6 +12,7 @@ import subprocess
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
 # A pair within a tenth of the local spacing has collapsed: the tensile and
@@ -61,6 +62,21 @@ def paint_cells(ax, grid, colour_of, text_of, fontsize):
         for j, c in enumerate(row):
             if c:
                 ax.text(j, i, text_of(c), ha="center", va="center", fontsize=fontsize)
+
+
+def verdict_grid(rows, row_keys, row_of, col_keys, col_of):
+    """rows laid out for paint_cells: row_keys by col_keys, each record at
+    (row_of(record), col_of(record)), None where no run landed."""
+    grid = [[None] * len(col_keys) for _ in row_keys]
+    for r in rows:
+        grid[row_keys.index(row_of(r))][col_keys.index(col_of(r))] = r
+    return grid
+
+
+def save_figure(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def read_series(folder, columns):

@@ -9,7 +9,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from stability_map.common import (  # noqa: E402
-    BOUNDS, RESISTIVITY, paint_cells, run_axis, run_cached, write_csv,
+    BOUNDS, RESISTIVITY, paint_cells, run_axis, run_cached, save_figure, verdict_grid, write_csv,
 )
 
 
@@ -83,10 +83,8 @@ def draw_decades(rows, path):
                              figsize=(1.1 * len(decades) + 2.6,
                                       len(switches) * (0.55 * len(cleaning) + 0.9) + 0.4))
     for ax, sw in zip(axes.flat, switches):
-        grid = [[None] * len(decades) for _ in cleaning]
-        for r in rows:
-            if r["switch"] == sw:
-                grid[cleaning.index(r["cleaning"])][decades.index(r["decades"])] = r
+        grid = verdict_grid([r for r in rows if r["switch"] == sw], cleaning,
+                            lambda r: r["cleaning"], decades, lambda r: r["decades"])
         paint_cells(ax, grid, lambda c: code[c["verdict"]],
                     lambda c: f"{c['worst_median']:.2g}\nx{c['spread']:.3g}", 6)
         ax.set_xticks(range(len(decades)), [f"{d:g}" for d in decades], fontsize=7)
@@ -96,9 +94,7 @@ def draw_decades(rows, path):
     fig.suptitle("Field decades (128 x 32, t = 1): worst decade's median relative error and "
                  "the spread of the medians;\ngreen scale free, amber spread > 2, red a decade "
                  "lost (error > 1)", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def decade_report(rows):

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from stability_map.common import (  # noqa: E402
     BOUNDS, CLUMPED_BELOW, RESISTIVITY, energy_error_series, growth, paint_cells, read_series,
-    rows_above, run_axis, run_cached, write_csv,
+    rows_above, run_axis, run_cached, save_figure, verdict_grid, write_csv,
 )
 from stability_map.pairing import PAIRED_SHARE  # noqa: E402
 
@@ -143,10 +143,8 @@ def draw_field(problem, rows, path):
                              figsize=(1.55 * len(betas) + 2.6,
                                       len(switches) * (0.75 * len(combos) + 0.9) + 0.4))
     for ax, sw in zip(axes.flat, switches):
-        grid = [[None] * len(betas) for _ in combos]
-        for r in rows:
-            if r["switch"] == sw:
-                grid[combos.index((r["tensile"], r["cleaning"]))][betas.index(r["beta"])] = r
+        grid = verdict_grid([r for r in rows if r["switch"] == sw], combos,
+                            lambda r: (r["tensile"], r["cleaning"]), betas, lambda r: r["beta"])
         paint_cells(ax, grid, lambda c: code[c["verdict"]],
                     lambda c: c["verdict"] + "\n" + c["why"].replace("; ", "\n"), 5.5)
         ax.set_xticks(range(len(betas)), [f"{b:.3g}" for b in betas], fontsize=7)
@@ -157,9 +155,7 @@ def draw_field(problem, rows, path):
                              fontsize=7)
     fig.suptitle(f"{FIELD_PROBLEMS[problem]}: green stable, amber degraded, red clumped or "
                  "failed", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def field_report(rows):

@@ -9,7 +9,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from stability_map.common import paint_cells, run_axis, run_cached, write_csv  # noqa: E402
+from stability_map.common import (  # noqa: E402
+    paint_cells, run_axis, run_cached, save_figure, verdict_grid, write_csv,
+)
 
 
 PAIRED_SHARE = 0.01     # more than 1 % of the particles closer than half a spacing
@@ -65,9 +67,7 @@ def draw_pairing(rows, path):
     kernels = [k for k in SUPPORT if any(r["kernel"] == k for r in rows)]
     hfacts = sorted({r["hfact"] for r in rows})
     code = {"stable": 0, "transient": 1, "paired": 2, "failed": 2}
-    grid = [[None] * len(hfacts) for _ in kernels]
-    for r in rows:
-        grid[kernels.index(r["kernel"])][hfacts.index(r["hfact"])] = r
+    grid = verdict_grid(rows, kernels, lambda r: r["kernel"], hfacts, lambda r: r["hfact"])
     fig, ax = plt.subplots(figsize=(1.05 * len(hfacts) + 2.4, 0.75 * len(kernels) + 1.7))
     paint_cells(ax, grid, lambda c: code[c["verdict"]],
                 lambda c: f"{100 * c['paired_end']:.1f}%\nN {c['neighbours']:.0f}", 6.5)
@@ -76,9 +76,7 @@ def draw_pairing(rows, path):
     ax.set_yticks(range(len(kernels)), kernels)
     ax.set_title("pairing on a perturbed 16^3 lattice, t = 2: share paired at the end; green "
                  "stable, amber transient, red paired", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def pairing_report(rows):

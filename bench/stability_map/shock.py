@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from stability_map.common import (  # noqa: E402
-    BOUNDS, RESISTIVITY, VISCOSITY, paint_cells, run_axis, run_cached, write_csv,
+    BOUNDS, RESISTIVITY, VISCOSITY, paint_cells, run_axis, run_cached, save_figure, write_csv,
 )
 
 
@@ -112,9 +112,7 @@ def draw_shock(rows, path):
         ax.set_title(title, fontsize=8)
     fig.suptitle("Shock tubes, Mach number across (fast magnetosonic for MHD): green stable, "
                  "amber degraded, red failed; L1(rho) / rho2 in each cell", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def shock_axis(a, level, report):

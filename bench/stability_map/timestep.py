@@ -10,7 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from stability_map.common import (  # noqa: E402
-    BOUNDS, CLUMPED_BELOW, VISCOSITY, first_words, paint_cells, run_axis, run_cached, write_csv,
+    BOUNDS, CLUMPED_BELOW, VISCOSITY, first_words, paint_cells, run_axis, run_cached, save_figure,
+    verdict_grid, write_csv,
 )
 
 
@@ -124,10 +125,8 @@ def draw_timestep(problem, rows, path):
         if k >= len(schemes):
             ax.axis("off")
             continue
-        grid = [[None] * len(factors) for _ in machs]
-        for r in rows:
-            if r["scheme"] == schemes[k]:
-                grid[machs.index(r["mach"])][factors.index(r["factor"])] = r
+        grid = verdict_grid([r for r in rows if r["scheme"] == schemes[k]], machs,
+                            lambda r: r["mach"], factors, lambda r: r["factor"])
         paint_cells(ax, grid, lambda c: code[c["verdict"]], text_of, 5.5)
         ax.set_xticks(range(len(factors)), [f"{c:g}" for c in factors], fontsize=7)
         ax.set_yticks(range(len(machs)), [f"{m:g}" for m in machs], fontsize=7)
@@ -141,9 +140,7 @@ def draw_timestep(problem, rows, path):
              else "2D shock slab (100 x 16, perturbed 5 %), hydro")
     fig.suptitle(f"{title}: green stable, amber degraded (E: energy error; pair: closest pair "
                  "over the spacing), red stopped", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def timestep_report(rows):
