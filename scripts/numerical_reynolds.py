@@ -5,7 +5,7 @@ Reynolds number from the kinetic energy balance.
 
 usage: numerical_reynolds.py --explicit RUN [RUN ...] --switch LABEL=RUN [...]
                              [--window 2 16] [--every 2] [--table MD] [--output PNG]
-                             [--nu-check RUN --nu-window 2 6]
+                             [--nu-check RUN --nu-window 2 6] [--compare RUN [RUN ...]]
 
 RUN is an sph-turbulence run folder (energy.csv, summary.json and, for the
 viscosity, snapshots), or a prefix P with P-energy.csv and P-summary.json
@@ -36,6 +36,11 @@ The rules, set before the runs:
                the viscosity of a fluid that loses energy at the same rate
                with the same resolved gradients.
   Re_num       v_rms L / nu_num; Pm_num = Rm_num / Re_num.
+  one family   the --explicit runs must agree on every parameter but eta and
+               the run controls (a run with cleaning subcycles among runs
+               without them would bend the curve); --compare takes a second
+               such family (say, the same etas without subcycles), tabulated
+               and drawn beside the first but not used for eta_num.
   --nu-check   a run with an explicit --nu: the same energy balance over
                --nu-window (snapshots every T) must give at least that nu
                (the explicit term dissipates nu <...> and the artificial
@@ -54,6 +59,11 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 DRIVING_SCALE = 0.5
+# Parameters that change how a run is driven from outside, not its physics
+# (sph-turbulence --restart lets these change).
+RUN_CONTROLS = {"out", "threads", "schedule", "t-end", "dt-out", "max-snapshots", "max-steps",
+                "checkpoint-every", "checkpoint-dt", "divb-limit", "quiet", "no-plot",
+                "no-snapshots", "timestep-bins", "trace", "graph-json", "describe", "restart"}
 
 
 def paths(run):
@@ -107,6 +117,38 @@ def eta_at_rate(explicit, rate):
             f = (rate - g0) / (g1 - g0) if g1 != g0 else 0.5
             return math.exp(math.log(e0) + f * (math.log(e1) - math.log(e0))), ""
     return float("nan"), "?"  # the rates are not monotonic in eta
+
+
+def read_family(runs, option, window):
+    """The explicit runs of one family, sorted by eta, after checking that each
+    is an alpha_B = 0 run and that they differ only in eta."""
+    family, first = [], None
+    for run in runs:
+        r = read(run)
+        if float(r["params"].get("alpha-b", 1)) != 0 or r["params"]["resistivity-switch"] != "const":
+            raise SystemExit(f"numerical_reynolds.py: {run} is not an alpha_B = 0 run "
+                             "(--resistivity-switch const --alpha-b 0)")
+        if first is None:
+            first = r
+        for key in sorted(set(r["params"]) | set(first["params"])):
+            if key in RUN_CONTROLS or key == "eta":
+                continue
+            a, b = first["params"].get(key), r["params"].get(key)
+            if a != b:
+                raise SystemExit(f"numerical_reynolds.py: the {option} runs differ in --{key} "
+                                 f"({first['run']}: {a}, {run}: {b}); one family may differ "
+                                 "only in --eta")
+        rate, err = growth_rate(r, window)
+        family.append({"eta": float(r["params"]["eta"]), "rate": rate, "err": err,
+                       "v_rms": v_rms(r, window), "params": r["params"]})
+    return sorted(family, key=lambda e: e["eta"])
+
+
+def family_label(family):
+    """What sets a family apart in a legend: its cleaning subcycles and steps."""
+    p = family[0]["params"]
+    return (f"{p.get('clean-subcycles', '0')} cleaning subcycles, "
+            f"{p.get('timesteps', 'global')} steps")
 
 
 def cubic_gradient(q):
@@ -189,6 +231,8 @@ def main():
     ap.add_argument("--output", help="the growth rate against eta (PNG)")
     ap.add_argument("--nu-check", help="a run with an explicit --nu and snapshots")
     ap.add_argument("--nu-window", nargs=2, type=float, default=[2.0, 6.0])
+    ap.add_argument("--compare", nargs="+", help="a second family of alpha_B = 0 runs, shown "
+                    "beside --explicit but not used for eta_num")
     args = ap.parse_args()
     window = tuple(args.window)
     check_lines = []
@@ -205,27 +249,19 @@ def main():
                        f"+- {nu[1]:.1g} ({nu[2]} snapshots, eps = {nu[3]:.4g}), "
                        f"{nu[0] / explicit_nu:.2f} times the explicit nu."]
 
-    explicit = []
-    for run in args.explicit:
-        r = read(run)
-        if float(r["params"].get("alpha-b", 1)) != 0 or r["params"]["resistivity-switch"] != "const":
-            raise SystemExit(f"numerical_reynolds.py: {run} is not an alpha_B = 0 run "
-                             "(--resistivity-switch const --alpha-b 0)")
-        rate, err = growth_rate(r, window)
-        explicit.append({"eta": float(r["params"]["eta"]), "rate": rate, "err": err,
-                         "v_rms": v_rms(r, window), "wall": json.load(open(paths(run)[1]))
-                         .get("wall_seconds")})
-    explicit.sort(key=lambda e: e["eta"])
+    explicit = read_family(args.explicit, "--explicit", window)
+    compare = read_family(args.compare, "--compare", window) if args.compare else []
     curve = [(e["eta"], e["rate"]) for e in explicit]
 
     lines = [f"Growth rate of E_mag/E_kin per T over {window[0]:g}-{window[1]:g} T "
              f"(uncertainty: the spread of its quarters); L = {DRIVING_SCALE}.", "",
              "| explicit run (alpha_B = 0) | eta | growth rate per T | v_rms | Rm = v_rms L / eta |",
              "|---|---|---|---|---|"]
-    for e in explicit:
-        rm = f"{e['v_rms'] * DRIVING_SCALE / e['eta']:.0f}" if e["eta"] > 0 else "-"
-        lines.append(f"| eta = {e['eta']:g} | {e['eta']:g} | {e['rate']:.3f} +- {e['err']:.3f} "
-                     f"| {e['v_rms']:.2f} | {rm} |")
+    for family, note in ((explicit, ""), (compare, " (--compare)")):
+        for e in family:
+            rm = f"{e['v_rms'] * DRIVING_SCALE / e['eta']:.0f}" if e["eta"] > 0 else "-"
+            lines.append(f"| eta = {e['eta']:g}, {family_label(family)}{note} | {e['eta']:g} | "
+                         f"{e['rate']:.3f} +- {e['err']:.3f} | {e['v_rms']:.2f} | {rm} |")
     lines += ["", "| switch | growth rate per T | eta_num | Rm_num | nu_num (snapshots) | "
               "Re_num | Pm_num |", "|---|---|---|---|---|---|---|"]
     results = []
@@ -262,11 +298,17 @@ def main():
         fig, ax = plt.subplots(figsize=(6.4, 4.4))
         pos = [e for e in explicit if e["eta"] > 0]
         ax.errorbar([e["eta"] for e in pos], [e["rate"] for e in pos],
-                    yerr=[e["err"] for e in pos], fmt="ko-", label="alpha_B = 0, explicit eta")
+                    yerr=[e["err"] for e in pos], fmt="ko-",
+                    label=f"alpha_B = 0, explicit eta ({family_label(explicit)})")
+        if compare:
+            other = [e for e in compare if e["eta"] > 0]
+            ax.errorbar([e["eta"] * 1.04 for e in other], [e["rate"] for e in other],
+                        yerr=[e["err"] for e in other], fmt="s--", color="0.5", mfc="none",
+                        label=f"alpha_B = 0, explicit eta ({family_label(compare)})")
         for e in explicit:
             if e["eta"] == 0:
                 ax.axhline(e["rate"], color="k", ls=":", label="alpha_B = 0, eta = 0")
-        right = max(e["eta"] for e in pos) if pos else 1.0
+        right = max([e["eta"] for e in pos + compare if e["eta"] > 0] or [1.0])
         for k, (label, rate, err) in enumerate(results):
             # the switch's rate across the plot, its uncertainty as a bar beside the curve
             ax.axhline(rate, color=f"C{k}", lw=1, label=f"{label} ({rate:.2f} +- {err:.2f})")

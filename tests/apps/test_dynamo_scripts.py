@@ -176,7 +176,7 @@ def lattice_snapshot(path, velocity_of):
         g["SmoothingLengths"] = np.full(N, 1.2 / n)
 
 
-def explicit_run(folder, eta, rate, switch="const", alpha_b=0):
+def explicit_run(folder, eta, rate, switch="const", alpha_b=0, subcycles=0):
     """energy.csv and summary.json of a turbulence run growing at rate per T."""
     os.makedirs(folder, exist_ok=True)
     T = 0.05
@@ -187,7 +187,8 @@ def explicit_run(folder, eta, rate, switch="const", alpha_b=0):
         for ti in t:
             w.writerow([ti * T, 45.0, 1e-10 * np.exp(rate * ti), 9.5, 1200.0])
     json.dump({"parameters": {"mach": "10", "sound-speed": "1", "eta": str(eta),
-                              "alpha-b": str(alpha_b), "resistivity-switch": switch},
+                              "alpha-b": str(alpha_b), "resistivity-switch": switch,
+                              "clean-subcycles": str(subcycles), "out": folder},
                "wall_seconds": 1.0}, open(os.path.join(folder, "summary.json"), "w"))
 
 
@@ -227,9 +228,14 @@ def test_reynolds(work):
         explicit_run(runs[-1], eta, rate)
     explicit_run(os.path.join(work, "switch"), 0, 0.35, "tp13", 1)
     explicit_run(os.path.join(work, "fast"), 0, 0.9, "tp13", 1)
+    # A second family (as if without subcycles) that would put eta_num elsewhere.
+    others = []
+    for eta, rate in ((0.03, 0.2), (0.1, 0.1)):
+        others.append(os.path.join(work, f"other{eta}"))
+        explicit_run(others[-1], eta, rate, subcycles=4)
     table = os.path.join(work, "reynolds.md")
-    run = subprocess.run([sys.executable, REYNOLDS, "--explicit", *runs, "--switch",
-                          f"mid={work}/switch", f"fast={work}/fast", "--table", table,
+    run = subprocess.run([sys.executable, REYNOLDS, "--explicit", *runs, "--compare", *others,
+                          "--switch", f"mid={work}/switch", f"fast={work}/fast", "--table", table,
                           "--output", os.path.join(work, "reynolds.png")],
                          capture_output=True, text=True)
     check(run.returncode == 0, f"numerical_reynolds.py exit {run.returncode}: {run.stderr[-300:]}")
@@ -243,6 +249,13 @@ def test_reynolds(work):
     check(abs(rm / (9.5 * 0.5 / np.sqrt(0.003)) - 1) < 0.01, f"Rm_num {rm} is v_rms L / eta_num")
     check(rows["fast"][2].startswith("<") and rows["fast"][3].startswith(">"),
           f"a switch faster than every explicit run gets bounds ({rows['fast'][2:4]})")
+    compared = [line for line in open(table) if "(--compare)" in line]
+    check(len(compared) == 2 and "4 cleaning subcycles" in compared[0],
+          f"the --compare family is tabulated with its subcycles ({compared})")
+    mixed = subprocess.run([sys.executable, REYNOLDS, "--explicit", *runs, others[0], "--switch",
+                            f"mid={work}/switch"], capture_output=True, text=True)
+    check(mixed.returncode != 0 and "differ in --clean-subcycles" in mixed.stderr,
+          f"runs with and without subcycles are refused as one family: {mixed.stderr[-200:]}")
     bad = subprocess.run([sys.executable, REYNOLDS, "--explicit", f"{work}/switch", "--switch",
                           f"x={work}/switch"], capture_output=True, text=True)
     check(bad.returncode != 0 and "not an alpha_B = 0 run" in bad.stderr,
