@@ -27,7 +27,7 @@ expect_error "--diffusion-factor" sph-orszag-tang --diffusion-factor 2
 "$bin/sph-orszag-tang" --n 16 --describe --nu 1e-3 --zeta 1e-3 --eta 1e-3 > "$work/describe.txt" 2>&1 \
   || fail "--describe failed: $(cat "$work/describe.txt")"
 for stage in "physical viscosity (physical viscosity)" "Ohmic resistivity (Ohmic resistivity)" \
-             "viscous diffusion timestep" "Ohmic diffusion timestep"; do
+             "viscous diffusion timestep" "Ohmic diffusion timestep" "Ohmic relaxation timestep"; do
   grep -q "$stage" "$work/describe.txt" || fail "--describe does not list '$stage'"
 done
 "$bin/sph-orszag-tang" --describe --n 16 > "$work/plain.txt" 2>&1

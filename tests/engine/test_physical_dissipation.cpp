@@ -20,11 +20,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <random>
 #include <vector>
 
 namespace {
@@ -319,6 +323,89 @@ TEST(PhysicalDissipation, DissipatedEnergyReappearsAsHeat) {
     EXPECT_GT(coarse.lost, 0.0);
     EXPECT_LT(std::abs(coarse.error), 1e-2 * coarse.lost);
     EXPECT_GT(std::abs(coarse.error / fine.error), 3.0);
+}
+
+} // namespace
+
+namespace {
+
+// Half the unit box a jittered 32^3 lattice, half an 8^3 one, equal masses:
+// the density jumps about 60-fold and h 4-fold at x = 0 and 1/2, as across
+// the shocks of Mach 10 turbulence. The fluid is cold (c_s = 1e-3) and at rest;
+// B is uniform plus seeded noise on every particle, so every wavelength is in it.
+std::unique_ptr<engine::Simulation<3>> density_jump(double eta, double diffusion_factor) {
+    constexpr int fine = 32, coarse = 8;
+    constexpr double b0 = 1e-3, noise_amp = 3e-4;
+    const std::size_t n_fine = std::size_t(fine / 2) * fine * fine;
+    const std::size_t n_coarse = std::size_t(coarse / 2) * coarse * coarse;
+    engine::Particles<3> p(n_fine + n_coarse, engine::FieldSet{Field::position, Field::velocity,
+                                                               Field::mass, Field::smoothing_length,
+                                                               Field::internal_energy, Field::B});
+    p.set_velocity_components(3);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::size_t i = 0;
+    const auto place = [&](int n, double x0) {
+        const double dx = 1.0 / n;
+        for (int a = 0; a < n / 2; ++a)
+            for (int b = 0; b < n; ++b)
+                for (int c = 0; c < n; ++c, ++i) {
+                    const double at[3] = {x0 + (a + 0.5) * dx, (b + 0.5) * dx, (c + 0.5) * dx};
+                    for (int d = 0; d < 3; ++d)
+                        p.col(Field::position, d)[i] = at[d] + 0.2 * dx * u(rng);
+                    p.col(Field::mass)[i] = 1.0 / (double(fine) * fine * fine);
+                    p.col(Field::smoothing_length)[i] = 1.2 * dx;
+                    p.col(Field::internal_energy)[i] = 1.0;
+                    for (int c2 = 0; c2 < 3; ++c2)
+                        p.col(Field::B, c2)[i] = (c2 == 2 ? b0 : 0.0) + noise_amp * u(rng);
+                }
+    };
+    place(fine, 0.0);
+    place(coarse, 0.5);
+    engine::Scene<3> scene;
+    scene.box = testing_support::unit_box();
+    scene.eos = engine::Isothermal{1e-3};
+    scene.viscosity = engine::ViscosityConst{0.0};
+    scene.numerics.beta = 0.0;
+    scene.numerics.diffusion_factor = diffusion_factor;
+    engine::MhdConfig m;
+    m.resistivity = engine::ResistivityConst{0.0};
+    m.tensile_correction = false;
+    scene.mhd = m;
+    scene.ohmic_resistivity = engine::ExplicitResistivity{eta};
+    auto sim = std::make_unique<engine::Simulation<3>>(scene, std::move(p));
+    sim->initialise();
+    return sim;
+}
+
+// The Ohmic term only dissipates, so E_mag must fall at every step. With the
+// h^2 rule five times too loose (diffusion_factor 0.5: alone it grows the
+// field a thousandfold in five steps, measured) the relaxation limit
+// dt < 0.6 / lambda_a must set the step and keep it falling; at the default
+// 0.1 it binds too, by a few per cent, where the jump makes the fine side's
+// operator stiffer than h^2 / eta says.
+TEST(PhysicalDissipation, RelaxationLimitHoldsTheFieldAcrossADensityJump) {
+    for (const double factor : {0.1, 0.5}) {
+        auto sim = density_jump(1.0, factor);
+        const auto& p = sim->particles();
+        const double* rho = p.col(Field::density);
+        const auto [lo, hi] = std::minmax_element(rho, rho + p.size());
+        ASSERT_GT(*hi / *lo, 30.0);
+        const double* h = p.col(Field::smoothing_length);
+        const double h_rule = factor * std::pow(*std::min_element(h, h + p.size()), 2);
+        EXPECT_LT(sim->next_dt(), 0.97 * h_rule) << "diffusion_factor " << factor;
+        double previous = sim->diagnostics()["magnetic"];
+        const double start = previous;
+        for (int s = 0; s < 60; ++s) {
+            sim->step(1.0);
+            const double e = sim->diagnostics()["magnetic"];
+            ASSERT_LT(e, previous) << "diffusion_factor " << factor << ", step " << s;
+            previous = e;
+        }
+        std::printf("diffusion_factor %.1f: dt / (h^2 rule) %.3f, E_mag after 60 steps %.4f of "
+                    "the start\n",
+                    factor, sim->next_dt() / h_rule, previous / start);
+    }
 }
 
 } // namespace
