@@ -49,7 +49,7 @@ std::vector<physics::Effect<Dim>> effects_of(const Scene<Dim>& scene) {
         if (!(ohm->eta >= 0))
             throw std::invalid_argument("Ohmic resistivity: eta (" + std::to_string(ohm->eta) +
                                         ") must be >= 0");
-        e.push_back(physics::ohmic_resistivity<Dim>(*ohm, num.diffusion_factor, num.kernel));
+        e.push_back(physics::ohmic_resistivity<Dim>(*ohm, num.diffusion_factor));
     }
     if (const auto& g = scene.body_force) {
         const int components = scene.mhd ? 3 : Dim;

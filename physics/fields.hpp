@@ -51,6 +51,7 @@ enum class Field : int {
     dpsi_dt,
     psi_subcycle, // pseudo-time psi of the cleaning subcycles (zero at each step's start)
     div_B,        // difference form (cleaning, diagnostics)
+    ohmic_rate,   // the explicit Ohmic term's relaxation rate lambda (its timestep limit)
     pm05_source,  // max(|div B|, |curl B|) for the Price & Monaghan switch
     grad_B_norm,  // Frobenius norm of dB^i/dx^j
     alpha_B,
@@ -117,6 +118,7 @@ inline constexpr std::array<FieldInfo, static_cast<std::size_t>(Field::count)> f
     {"dpsi_dt", Shape::scalar},
     {"psi_subcycle", Shape::scalar},
     {"div_B", Shape::scalar},
+    {"ohmic_rate", Shape::scalar, true},
     {"pm05_source", Shape::scalar},
     {"grad_B_norm", Shape::scalar},
     {"alpha_B", Shape::scalar},

@@ -82,10 +82,12 @@ struct PairSum {
 
 // A diffusion of B between a and b with coefficient C (artificial and Ohmic
 // resistivity): d(B/rho)_a/dt += C (B_a - B_b), du_a/dt -= C |B_a - B_b|^2 / 2.
-[[gnu::always_inline]] inline PairSum<0> field_diffusion(double C, const double (&Ba)[3],
-                                                         const Pair& p) {
+// Own sums, if any, are left for the caller.
+template <int Own = 0>
+[[gnu::always_inline]] inline PairSum<Own> field_diffusion(double C, const double (&Ba)[3],
+                                                           const Pair& p) {
     const double e0 = Ba[0] - p.B_b[0], e1 = Ba[1] - p.B_b[1], e2 = Ba[2] - p.B_b[2];
-    PairSum<0> s;
+    PairSum<Own> s;
     s.dBrho_dt[0] = C * e0;
     s.dBrho_dt[1] = C * e1;
     s.dBrho_dt[2] = C * e2;

@@ -15,15 +15,9 @@
 // is then (2 nu - beta_d) S1 + (d+2) beta_d S2, beta_d = nu (1 - 2/d) + zeta.
 #pragma once
 
-#include "physics/kernels.hpp"
-#include "physics/math.hpp"
 #include "physics/pair_term.hpp"
-#include "physics/periodic.hpp"
 
 #include <algorithm>
-#include <array>
-#include <cmath>
-#include <cstdint>
 
 namespace physics {
 
@@ -80,12 +74,21 @@ struct PhysicalViscosity {
 // of the artificial resistivity with eta for alpha_B v_sig |r_ab| / 2:
 //   d(B/rho)_a/dt += eta sum_b m_b [F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)] B_ab / r,
 //   du_a/dt       -= eta/2 sum_b m_b [F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)] |B_ab|^2 / r.
+// By-product: the rate at which the term pulls B_a towards its neighbours'
+// fields, the operator's diagonal with rho frozen,
+//   lambda_a = eta rho_a sum_b m_b |F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)| / r,
+// for the timestep limit (physics/effects/physical_dissipation.hpp): a forward
+// step with dt lambda_a <= 1 leaves B_a a weighted mean of the old fields (a
+// maximum principle), so no mode grows. On a lattice lambda h^2 / eta is about
+// 5.2; a neighbour of lower density adds its share scaled by rho_a / rho_b,
+// which h^2 / eta does not see.
 struct OhmicResistivity {
     double eta = 0;
     static constexpr PairOutputs outputs{.dudt = true, .induction = true, .magnetic = true};
-    Access access() const { return {{Field::B}, {Field::B}, {Field::dBrho_dt}}; }
+    Access access() const { return {{Field::B}, {Field::B}, {Field::dBrho_dt, Field::ohmic_rate}}; }
     struct Bound {
         const double *B0, *B1, *B2;
+        double* rate;
         double eta;
         struct A {
             double B[3];
@@ -94,58 +97,21 @@ struct OhmicResistivity {
             const std::size_t i = a.index;
             return {{B0[i], B1[i], B2[i]}};
         }
-        [[gnu::always_inline]] PairSum<0> pair(const A& a, const Pair& p) const {
-            const double C = eta * p.mb * (p.Fa_o + p.Fb_o) * p.rinv;
-            return field_diffusion(C, a.B, p);
+        [[gnu::always_inline]] PairSum<1> pair(const A& a, const Pair& p) const {
+            const double C = eta * p.mb * (p.Fa_o + p.Fb_o) * p.rinv; // <= 0: F <= 0
+            PairSum<1> s = field_diffusion<1>(C, a.B, p);
+            s.own[0] = C;
+            return s;
         }
         template <int Dim>
-        void finish(const A&, const PairOrigin&, const double*, HydroForce<Dim>&) const {}
+        void finish(const A&, const PairOrigin& a, const double* sums, HydroForce<Dim>&) const {
+            rate[a.index] = -a.rho * sums[0];
+        }
     };
     Bound bind(const FieldView& v) const {
-        return {v.halo(Field::B, 0), v.halo(Field::B, 1), v.halo(Field::B, 2), eta};
+        return {v.halo(Field::B, 0), v.halo(Field::B, 1), v.halo(Field::B, 2),
+                v.write(Field::ohmic_rate), eta};
     }
 };
-
-// What the Ohmic relaxation rate reads: the density solve's columns.
-template <int Dim>
-struct RelaxationInputs {
-    std::array<const double*, Dim> x{};
-    const double *m = nullptr, *rho = nullptr, *inv_h = nullptr, *inv_omega_rho2 = nullptr;
-    PeriodicWrap<Dim> wrap;
-};
-
-// The rate at which the Ohmic term pulls B_a towards its neighbours' fields,
-// the diagonal of the operator with rho frozen:
-//   lambda_a = eta rho_a sum_b m_b |F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)| / r.
-// A forward step with dt lambda_a <= 1 leaves B_a a weighted mean of the old
-// fields (a maximum principle), so no mode can grow. On a lattice lambda is
-// about 5 eta / h^2, but a neighbour b of lower density adds its share
-// scaled by rho_a / rho_b: across the shocks of Mach 10 turbulence lambda h_a^2
-// reaches 1.5 times the lattice's, which eats the margin of dt < C h^2 / eta.
-template <int Dim, class K>
-double ohmic_relaxation_rate(std::size_t i, const std::uint32_t* nbr, std::size_t nn,
-                             const RelaxationInputs<Dim>& in, double eta) {
-    const double* const inv_h = in.inv_h;
-    const double *const m = in.m, *const orho2 = in.inv_omega_rho2;
-    const double fnorm_a = K::template norm<Dim>() * ipow<Dim + 1>(inv_h[i]);
-    double sum = 0;
-    for (std::size_t k = 0; k < nn; ++k) {
-        const std::uint32_t j = nbr[k];
-        double r2 = 0;
-        for (int d = 0; d < Dim; ++d) {
-            const double dx = in.wrap.apply(in.x[d][i] - in.x[d][j], d);
-            r2 += dx * dx;
-        }
-        const double r = std::sqrt(r2);
-        if (!(r > 0)) continue;
-        const double qa = r * inv_h[i], qb = r * inv_h[j];
-        const double Fa = qa < K::radius ? fnorm_a * K::template dshape<Dim>(qa) : 0.0;
-        const double Fb = qb < K::radius ? K::template norm<Dim>() * ipow<Dim + 1>(inv_h[j]) *
-                                               K::template dshape<Dim>(qb)
-                                         : 0.0;
-        sum += m[j] * std::fabs(Fa * orho2[i] + Fb * orho2[j]) / r;
-    }
-    return eta * in.rho[i] * sum;
-}
 
 } // namespace physics

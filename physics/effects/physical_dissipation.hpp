@@ -16,7 +16,6 @@
 #include <cstdio>
 #include <limits>
 #include <string>
-#include <variant>
 
 namespace physics {
 
@@ -63,53 +62,36 @@ Effect<Dim> physical_viscosity(ExplicitViscosity visc, double diffusion_factor) 
 }
 
 namespace detail {
-// dt < factor / lambda_a with lambda_a the Ohmic relaxation rate
-// (physics/physical_dissipation.hpp): the bound that h^2 / eta stands for,
-// measured on the particle's own neighbours.
-template <int Dim, class K>
-TimestepLimit<Dim> relaxation_limit(double eta, double factor) {
-    using F = Field;
+// dt < factor / lambda_a, lambda_a the Ohmic relaxation rate the force walk
+// leaves (physics/physical_dissipation.hpp): the bound that h^2 / eta stands
+// for, measured on the particle's own neighbours.
+template <int Dim>
+TimestepLimit<Dim> relaxation_limit(double factor) {
     return {"Ohmic relaxation",
-            {{}, {F::position, F::mass, F::density, F::inv_h, F::inv_omega_rho2}, {}},
-            [eta, factor](const BlockContext<Dim>& ctx, const FieldView& v, double* dt) {
-                if (!(eta > 0)) return;
-                RelaxationInputs<Dim> in;
-                for (int d = 0; d < Dim; ++d)
-                    in.x[d] = v.halo(F::position, d);
-                in.m = v.halo(F::mass);
-                in.rho = v.halo(F::density);
-                in.inv_h = v.halo(F::inv_h);
-                in.inv_omega_rho2 = v.halo(F::inv_omega_rho2);
-                in.wrap = ctx.wrap;
-                for (const std::uint32_t i : ctx.active) {
-                    const auto nb = ctx.neighbours(i);
-                    const double rate =
-                        ohmic_relaxation_rate<Dim, K>(i, nb.data(), nb.size(), in, eta);
-                    if (rate > 0) dt[i] = std::fmin(dt[i], factor / rate);
-                }
+            {{Field::ohmic_rate}, {}, {}},
+            [factor](const BlockContext<Dim>& ctx, const FieldView& v, double* dt) {
+                const double* rate = v.own(Field::ohmic_rate);
+                for (const std::uint32_t i : ctx.active)
+                    if (rate[i] > 0) dt[i] = std::fmin(dt[i], factor / rate[i]);
             }};
 }
 } // namespace detail
 
-// relaxation_factor: C of dt < C / lambda_a (see ohmic_relaxation_rate), 0.6
+// relaxation_factor: C of dt < C / lambda_a (lambda_a: see OhmicResistivity), 0.6
 // by default: with the default diffusion_factor 0.1 it binds only where the
 // neighbours make the operator stiffer than a lattice's (lambda h^2 / eta
-// about 5.3 there), and keeps the margin below the maximum-principle bound 1
+// about 5.2 there), and keeps the margin below the maximum-principle bound 1
 // that the h^2 rule has on a lattice.
 template <int Dim>
 Effect<Dim> ohmic_resistivity(ExplicitResistivity res, double diffusion_factor,
-                              const AnyKernel& kernel, double relaxation_factor = 0.6) {
+                              double relaxation_factor = 0.6) {
     Effect<Dim> e;
     e.name = "Ohmic resistivity";
     e.pair_terms.push_back(declare_pair_term("Ohmic resistivity", OhmicResistivity{res.eta}));
     e.timestep_limits.push_back(
         detail::diffusion_limit<Dim>("Ohmic diffusion", res.eta, diffusion_factor));
-    std::visit(
-        [&](auto k) {
-            e.timestep_limits.push_back(
-                detail::relaxation_limit<Dim, decltype(k)>(res.eta, relaxation_factor));
-        },
-        kernel);
+    e.owns = {Field::ohmic_rate};
+    if (res.eta > 0) e.timestep_limits.push_back(detail::relaxation_limit<Dim>(relaxation_factor));
     e.scheme = {{"Ohmic resistivity eta", detail::number(res.eta)}};
     return e;
 }
