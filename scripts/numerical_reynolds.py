@@ -20,7 +20,9 @@ The rules, set before the runs:
                switch's eta_num is the eta at which their growth rate equals
                the switch's, linear in ln eta between the two runs that
                bracket it (not extrapolated: "< eta_min" where the switch
-               grows faster than every explicit run, "> eta_max" where slower).
+               grows faster than every explicit run, "> eta_max" where slower);
+               in brackets, the range that the switch's rate +- its
+               uncertainty gives on the same curve, and Rm_num's with it.
   Rm_num       v_rms L / eta_num with L = 1/2, the driving scale (the forcing
                peaks at k = 2 in the unit box), and v_rms the rms Mach number
                times c_s over the window.
@@ -151,6 +153,20 @@ def family_label(family):
             f"{p.get('timesteps', 'global')} steps")
 
 
+def range_ends(curve, rate, err, v_rms_value):
+    """eta_num's range from the switch's rate +- err on the same curve, and Rm's,
+    as text; an end outside the explicit runs' span is the span's end with < or >."""
+    def text(value, bound, digits=".3g"):
+        return f"{bound} {value:{digits}}" if bound in ("<", ">") else f"{value:{digits}}"
+    flip = {"<": ">", ">": "<", "": "", "?": "?"}
+    low, low_bound = eta_at_rate(curve, rate + err)  # faster growth: less eta
+    high, high_bound = eta_at_rate(curve, rate - err)
+    eta = f"{text(low, low_bound)} to {text(high, high_bound)}"
+    rm = (f"{text(v_rms_value * DRIVING_SCALE / high, flip[high_bound], '.0f')} to "
+          f"{text(v_rms_value * DRIVING_SCALE / low, flip[low_bound], '.0f')}")
+    return eta, rm
+
+
 def cubic_gradient(q):
     """dW/dq of the M4 cubic spline in 3D over h^4 (support 2h): sigma = 1/pi."""
     return np.where(q < 1, -3 * q + 2.25 * q * q,
@@ -274,6 +290,10 @@ def main():
         rm = vr * DRIVING_SCALE / eta
         rm_text = {"<": f"> {rm:.0f}", ">": f"< {rm:.0f}", "": f"{rm:.0f}"}.get(bound, "?")
         eta_text = {"<": f"< {eta:g}", ">": f"> {eta:g}", "": f"{eta:.3g}"}.get(bound, "?")
+        if bound == "":
+            eta_range, rm_range = range_ends(curve, rate, err, vr)
+            eta_text += f" ({eta_range})"
+            rm_text += f" ({rm_range})"
         nu = nu_num(r, window, args.every)
         if nu:
             re = vr * DRIVING_SCALE / nu[0]

@@ -176,8 +176,9 @@ def lattice_snapshot(path, velocity_of):
         g["SmoothingLengths"] = np.full(N, 1.2 / n)
 
 
-def explicit_run(folder, eta, rate, switch="const", alpha_b=0, subcycles=0):
-    """energy.csv and summary.json of a turbulence run growing at rate per T."""
+def explicit_run(folder, eta, rate, switch="const", alpha_b=0, subcycles=0, wobble=0.0):
+    """energy.csv and summary.json of a turbulence run growing at rate per T
+    (wobble: an added wobble sin(2 pi t / 7) in ln E, so its quarters' slopes differ)."""
     os.makedirs(folder, exist_ok=True)
     T = 0.05
     t = np.arange(0, 20 + 1e-9, 0.05)
@@ -185,7 +186,8 @@ def explicit_run(folder, eta, rate, switch="const", alpha_b=0, subcycles=0):
         w = csv.writer(f)
         w.writerow(["time", "kinetic", "emag_over_ekin", "mach_rms", "driving_power"])
         for ti in t:
-            w.writerow([ti * T, 45.0, 1e-10 * np.exp(rate * ti), 9.5, 1200.0])
+            growth = rate * ti + wobble * np.sin(2 * np.pi * ti / 7)
+            w.writerow([ti * T, 45.0, 1e-10 * np.exp(growth), 9.5, 1200.0])
     json.dump({"parameters": {"mach": "10", "sound-speed": "1", "eta": str(eta),
                               "alpha-b": str(alpha_b), "resistivity-switch": switch,
                               "clean-subcycles": str(subcycles), "out": folder},
@@ -226,7 +228,7 @@ def test_reynolds(work):
     for eta, rate in ((0.01, 0.8), (0.03, 0.5), (0.1, 0.2)):
         runs.append(os.path.join(work, f"eta{eta}"))
         explicit_run(runs[-1], eta, rate)
-    explicit_run(os.path.join(work, "switch"), 0, 0.35, "tp13", 1)
+    explicit_run(os.path.join(work, "switch"), 0, 0.35, "tp13", 1, wobble=0.3)
     explicit_run(os.path.join(work, "fast"), 0, 0.9, "tp13", 1)
     # A second family (as if without subcycles) that would put eta_num elsewhere.
     others = []
@@ -243,10 +245,19 @@ def test_reynolds(work):
         return
     rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[1:-1]]
             for line in open(table) if line.startswith("| mid") or line.startswith("| fast")}
-    eta = float(rows["mid"][2])
-    check(abs(eta / np.sqrt(0.003) - 1) < 0.01, f"eta_num {eta} is sqrt(0.03 x 0.1)")
-    rm = float(rows["mid"][3])
-    check(abs(rm / (9.5 * 0.5 / np.sqrt(0.003)) - 1) < 0.01, f"Rm_num {rm} is v_rms L / eta_num")
+    rate, err = numerical_reynolds.growth_rate(numerical_reynolds.read(f"{work}/switch"),
+                                               (2.0, 16.0))
+    curve = [(0.01, 0.8), (0.03, 0.5), (0.1, 0.2)]
+    want_eta = numerical_reynolds.eta_at_rate(curve, rate)[0]
+    eta = float(rows["mid"][2].split()[0])
+    check(abs(eta / want_eta - 1) < 0.01 and abs(want_eta / np.sqrt(0.003) - 1) < 0.1,
+          f"eta_num {eta} near sqrt(0.03 x 0.1) (the wobble moves the rate to {rate:.3f})")
+    rm = float(rows["mid"][3].split()[0])
+    check(abs(rm / (9.5 * 0.5 / eta) - 1) < 0.01, f"Rm_num {rm} is v_rms L / eta_num")
+    low = numerical_reynolds.eta_at_rate(curve, rate + err)[0]
+    high = numerical_reynolds.eta_at_rate(curve, rate - err)[0]
+    check(err > 0.01 and f"({low:.3g} to {high:.3g})" in rows["mid"][2] and low < eta < high,
+          f"eta_num's range is that of rate +- err = {rate:.3f} +- {err:.3f}: {rows['mid'][2]}")
     check(rows["fast"][2].startswith("<") and rows["fast"][3].startswith(">"),
           f"a switch faster than every explicit run gets bounds ({rows['fast'][2:4]})")
     compared = [line for line in open(table) if "(--compare)" in line]
