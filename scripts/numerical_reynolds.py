@@ -6,6 +6,7 @@ Reynolds number from the kinetic energy balance.
 usage: numerical_reynolds.py --explicit RUN [RUN ...] --switch LABEL=RUN [...]
                              [--window 2 16] [--every 2] [--table MD] [--output PNG]
                              [--nu-check RUN --nu-window 2 6] [--compare RUN [RUN ...]]
+                             [--explicit-label TEXT] [--compare-label TEXT]
 
 RUN is an sph-turbulence run folder (energy.csv, summary.json and, for the
 viscosity, snapshots), or a prefix P with P-energy.csv and P-summary.json
@@ -249,6 +250,9 @@ def main():
     ap.add_argument("--nu-window", nargs=2, type=float, default=[2.0, 6.0])
     ap.add_argument("--compare", nargs="+", help="a second family of alpha_B = 0 runs, shown "
                     "beside --explicit but not used for eta_num")
+    ap.add_argument("--explicit-label", help="what sets the --explicit family apart (default: "
+                    "its cleaning subcycles and timesteps)")
+    ap.add_argument("--compare-label", help="the same for the --compare family")
     args = ap.parse_args()
     window = tuple(args.window)
     check_lines = []
@@ -267,6 +271,8 @@ def main():
 
     explicit = read_family(args.explicit, "--explicit", window)
     compare = read_family(args.compare, "--compare", window) if args.compare else []
+    labels = {id(explicit): args.explicit_label or (family_label(explicit) if explicit else ""),
+              id(compare): args.compare_label or (family_label(compare) if compare else "")}
     curve = [(e["eta"], e["rate"]) for e in explicit]
 
     lines = [f"Growth rate of E_mag/E_kin per T over {window[0]:g}-{window[1]:g} T "
@@ -276,7 +282,7 @@ def main():
     for family, note in ((explicit, ""), (compare, " (--compare)")):
         for e in family:
             rm = f"{e['v_rms'] * DRIVING_SCALE / e['eta']:.0f}" if e["eta"] > 0 else "-"
-            lines.append(f"| eta = {e['eta']:g}, {family_label(family)}{note} | {e['eta']:g} | "
+            lines.append(f"| eta = {e['eta']:g}, {labels[id(family)]}{note} | {e['eta']:g} | "
                          f"{e['rate']:.3f} +- {e['err']:.3f} | {e['v_rms']:.2f} | {rm} |")
     lines += ["", "| switch | growth rate per T | eta_num | Rm_num | nu_num (snapshots) | "
               "Re_num | Pm_num |", "|---|---|---|---|---|---|---|"]
@@ -319,12 +325,12 @@ def main():
         pos = [e for e in explicit if e["eta"] > 0]
         ax.errorbar([e["eta"] for e in pos], [e["rate"] for e in pos],
                     yerr=[e["err"] for e in pos], fmt="ko-",
-                    label=f"alpha_B = 0, explicit eta ({family_label(explicit)})")
+                    label=f"alpha_B = 0, explicit eta ({labels[id(explicit)]})")
         if compare:
             other = [e for e in compare if e["eta"] > 0]
             ax.errorbar([e["eta"] * 1.04 for e in other], [e["rate"] for e in other],
                         yerr=[e["err"] for e in other], fmt="s--", color="0.5", mfc="none",
-                        label=f"alpha_B = 0, explicit eta ({family_label(compare)})")
+                        label=f"alpha_B = 0, explicit eta ({labels[id(compare)]})")
         for e in explicit:
             if e["eta"] == 0:
                 ax.axhline(e["rate"], color="k", ls=":", label="alpha_B = 0, eta = 0")
@@ -334,6 +340,10 @@ def main():
             ax.axhline(rate, color=f"C{k}", lw=1, label=f"{label} ({rate:.2f} +- {err:.2f})")
             ax.errorbar([right * (1.3 + 0.15 * k)], [rate], yerr=[err], fmt="o", color=f"C{k}",
                         capsize=3)
+        # The rates themselves set the range: a switch with a wide spread
+        # (pm05) keeps its bar, clipped, without squashing the curve.
+        rates = [e["rate"] for e in explicit + compare] + [r for _, r, _ in results]
+        ax.set_ylim(max(0.0, min(rates) - 0.2), max(rates) + 0.2)
         ax.set_xscale("log")
         ax.set_xlabel("explicit eta")
         ax.set_ylabel(f"growth rate of E_mag/E_kin per T ({window[0]:g}-{window[1]:g} T)")
