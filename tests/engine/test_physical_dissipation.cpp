@@ -378,6 +378,46 @@ std::unique_ptr<engine::Simulation<3>> density_jump(double eta, double diffusion
     return sim;
 }
 
+// The rate the force walk leaves in ohmic_rate is the operator's diagonal,
+//   lambda_a = eta rho_a sum_b m_b |F_a/(Omega_a rho_a^2) + F_b/(Omega_b rho_b^2)| / r,
+// summed here over every particle of the box (minimum image) with the M4
+// kernel written out, for every 41st particle on both sides of the jump.
+TEST(PhysicalDissipation, OhmicRateIsTheOperatorsDiagonal) {
+    const double eta = 0.7;
+    auto sim = density_jump(eta, 0.1);
+    const auto& p = sim->particles();
+    const double *h = p.col(Field::smoothing_length), *rho = p.col(Field::density),
+                 *omega = p.col(Field::omega), *m = p.col(Field::mass);
+    const auto dW_dr = [](double r, double hh) { // M4 in 3D, support 2h
+        const double q = r / hh;
+        const double w = q < 1 ? -3 * q + 2.25 * q * q : (q < 2 ? -0.75 * (2 - q) * (2 - q) : 0);
+        return w / (std::numbers::pi * std::pow(hh, 4));
+    };
+    std::size_t fine = 0, coarse = 0;
+    for (std::size_t a = 0; a < p.size(); a += 41) {
+        double sum = 0;
+        for (std::size_t b = 0; b < p.size(); ++b) {
+            double r2 = 0;
+            for (int d = 0; d < 3; ++d) {
+                double dx = p.col(Field::position, d)[a] - p.col(Field::position, d)[b];
+                dx -= std::round(dx);
+                r2 += dx * dx;
+            }
+            const double r = std::sqrt(r2);
+            if (b == a || r >= 2 * std::max(h[a], h[b])) continue;
+            sum += m[b] *
+                   std::fabs(dW_dr(r, h[a]) / (omega[a] * rho[a] * rho[a]) +
+                             dW_dr(r, h[b]) / (omega[b] * rho[b] * rho[b])) /
+                   r;
+        }
+        const double want = eta * rho[a] * sum;
+        ASSERT_NEAR(p.col(Field::ohmic_rate)[a], want, 1e-9 * want) << "particle " << a;
+        (p.col(Field::position, 0)[a] < 0.5 ? fine : coarse) += 1;
+    }
+    EXPECT_GT(fine, 100u);
+    EXPECT_GT(coarse, 5u);
+}
+
 // The Ohmic term only dissipates, so E_mag must fall at every step. With the
 // h^2 rule five times too loose (diffusion_factor 0.5: alone it grows the
 // field a thousandfold in five steps, measured) the relaxation limit
