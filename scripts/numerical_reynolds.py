@@ -154,17 +154,24 @@ def family_label(family):
             f"{p.get('timesteps', 'global')} steps")
 
 
+FLIP = {"<": ">", ">": "<", "": "", "?": "?"}  # eta's bound as Rm's (Rm ~ 1/eta)
+
+
+def bounded(value, bound, digits=".3g"):
+    """A value as text with its bound from eta_at_rate: "< x", "> x", "x" or "?"."""
+    if bound == "?":
+        return "?"
+    return f"{bound} {value:{digits}}" if bound else f"{value:{digits}}"
+
+
 def range_ends(curve, rate, err, v_rms_value):
     """eta_num's range from the switch's rate +- err on the same curve, and Rm's,
     as text; an end outside the explicit runs' span is the span's end with < or >."""
-    def text(value, bound, digits=".3g"):
-        return f"{bound} {value:{digits}}" if bound in ("<", ">") else f"{value:{digits}}"
-    flip = {"<": ">", ">": "<", "": "", "?": "?"}
     low, low_bound = eta_at_rate(curve, rate + err)  # faster growth: less eta
     high, high_bound = eta_at_rate(curve, rate - err)
-    eta = f"{text(low, low_bound)} to {text(high, high_bound)}"
-    rm = (f"{text(v_rms_value * DRIVING_SCALE / high, flip[high_bound], '.0f')} to "
-          f"{text(v_rms_value * DRIVING_SCALE / low, flip[low_bound], '.0f')}")
+    eta = f"{bounded(low, low_bound)} to {bounded(high, high_bound)}"
+    rm = (f"{bounded(v_rms_value * DRIVING_SCALE / high, FLIP[high_bound], '.0f')} to "
+          f"{bounded(v_rms_value * DRIVING_SCALE / low, FLIP[low_bound], '.0f')}")
     return eta, rm
 
 
@@ -271,18 +278,18 @@ def main():
 
     explicit = read_family(args.explicit, "--explicit", window)
     compare = read_family(args.compare, "--compare", window) if args.compare else []
-    labels = {id(explicit): args.explicit_label or (family_label(explicit) if explicit else ""),
-              id(compare): args.compare_label or (family_label(compare) if compare else "")}
+    explicit_label = args.explicit_label or family_label(explicit)
+    compare_label = args.compare_label or (family_label(compare) if compare else "")
     curve = [(e["eta"], e["rate"]) for e in explicit]
 
     lines = [f"Growth rate of E_mag/E_kin per T over {window[0]:g}-{window[1]:g} T "
              f"(uncertainty: the spread of its quarters); L = {DRIVING_SCALE}.", "",
              "| explicit run (alpha_B = 0) | eta | growth rate per T | v_rms | Rm = v_rms L / eta |",
              "|---|---|---|---|---|"]
-    for family, note in ((explicit, ""), (compare, " (--compare)")):
+    for family, label in ((explicit, explicit_label), (compare, f"{compare_label} (--compare)")):
         for e in family:
             rm = f"{e['v_rms'] * DRIVING_SCALE / e['eta']:.0f}" if e["eta"] > 0 else "-"
-            lines.append(f"| eta = {e['eta']:g}, {labels[id(family)]}{note} | {e['eta']:g} | "
+            lines.append(f"| eta = {e['eta']:g}, {label} | {e['eta']:g} | "
                          f"{e['rate']:.3f} +- {e['err']:.3f} | {e['v_rms']:.2f} | {rm} |")
     lines += ["", "| switch | growth rate per T | eta_num | Rm_num | nu_num (snapshots) | "
               "Re_num | Pm_num |", "|---|---|---|---|---|---|---|"]
@@ -294,8 +301,8 @@ def main():
         eta, bound = eta_at_rate(curve, rate)
         vr = v_rms(r, window)
         rm = vr * DRIVING_SCALE / eta
-        rm_text = {"<": f"> {rm:.0f}", ">": f"< {rm:.0f}", "": f"{rm:.0f}"}.get(bound, "?")
-        eta_text = {"<": f"< {eta:g}", ">": f"> {eta:g}", "": f"{eta:.3g}"}.get(bound, "?")
+        rm_text = bounded(rm, FLIP[bound], ".0f")
+        eta_text = bounded(eta, bound, "g" if bound else ".3g")
         if bound == "":
             eta_range, rm_range = range_ends(curve, rate, err, vr)
             eta_text += f" ({eta_range})"
@@ -304,8 +311,7 @@ def main():
         if nu:
             re = vr * DRIVING_SCALE / nu[0]
             nu_text, re_text = f"{nu[0]:.3g} +- {nu[1]:.1g} ({nu[2]})", f"{re:.0f}"
-            pm_text = f"{rm / re:.2g}" if bound == "" else (
-                f"> {rm / re:.2g}" if bound == "<" else f"< {rm / re:.2g}")
+            pm_text = bounded(rm / re, FLIP[bound], ".2g")
         else:
             nu_text = re_text = pm_text = "-"
         lines.append(f"| {label} | {rate:.3f} +- {err:.3f} | {eta_text} | {rm_text} | "
@@ -325,12 +331,12 @@ def main():
         pos = [e for e in explicit if e["eta"] > 0]
         ax.errorbar([e["eta"] for e in pos], [e["rate"] for e in pos],
                     yerr=[e["err"] for e in pos], fmt="ko-",
-                    label=f"alpha_B = 0, explicit eta ({labels[id(explicit)]})")
+                    label=f"alpha_B = 0, explicit eta ({explicit_label})")
         if compare:
             other = [e for e in compare if e["eta"] > 0]
             ax.errorbar([e["eta"] * 1.04 for e in other], [e["rate"] for e in other],
                         yerr=[e["err"] for e in other], fmt="s--", color="0.5", mfc="none",
-                        label=f"alpha_B = 0, explicit eta ({labels[id(compare)]})")
+                        label=f"alpha_B = 0, explicit eta ({compare_label})")
         for e in explicit:
             if e["eta"] == 0:
                 ax.axhline(e["rate"], color="k", ls=":", label="alpha_B = 0, eta = 0")

@@ -91,7 +91,7 @@ Effect<Dim> ohmic_resistivity(ExplicitResistivity res, double diffusion_factor,
     e.timestep_limits.push_back(
         detail::diffusion_limit<Dim>("Ohmic diffusion", res.eta, diffusion_factor));
     e.owns = {Field::ohmic_rate};
-    if (res.eta > 0) e.timestep_limits.push_back(detail::relaxation_limit<Dim>(relaxation_factor));
+    e.timestep_limits.push_back(detail::relaxation_limit<Dim>(relaxation_factor));
     e.scheme = {{"Ohmic resistivity eta", detail::number(res.eta)}};
     return e;
 }
